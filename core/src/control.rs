@@ -27,6 +27,13 @@
 //! ends and hands a channel back, of the gesture that ends. f0 and lung pressure follow the
 //! score's contours (f0 120 Hz and lung pressure 800 Pa where a score has none).
 //!
+//! **Carrying over to a new score.** A fresh controller takes its first score's targets at once. A
+//! controller that has already run can start a new score from where the tract is
+//! ([`Controller::carry_over`], used when real-time playback switches scores): every channel keeps
+//! its value, the new score's time starts at zero, a gesture that takes a channel moves it there
+//! over its own transition, and a channel the new score leaves at rest moves back over the
+//! carry-over time.
+//!
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
 //! value, position and rate per channel.
 
@@ -59,6 +66,8 @@ pub const DEFAULT_LUNG_PRESSURE_PA: f32 = 800.0;
 enum Governor {
     Rest,
     Gesture(Tier, u16),
+    /// Held at its value from before the current score began.
+    Carried,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,6 +103,7 @@ pub struct Controller {
     rest: [f32; CHANNELS],
     channels: [Channel; CHANNELS],
     started: bool,
+    carry_s: f32,
 }
 
 impl Controller {
@@ -122,6 +132,7 @@ impl Controller {
                 governor: Governor::Rest,
             }; CHANNELS],
             started: false,
+            carry_s: 0.0,
         };
         c.reset();
         c
@@ -138,6 +149,29 @@ impl Controller {
             };
         }
         self.started = false;
+        self.carry_s = 0.0;
+    }
+
+    /// Keeps every channel at its present value and lets the next frame's score (whose time
+    /// starts again from zero) take over from there: a channel that a gesture takes moves at
+    /// the gesture's transition, one that the score leaves at rest moves back to rest over
+    /// `transition_s` (0 to [`MAX_TRANSITION_S`](crate::score::MAX_TRANSITION_S); other values
+    /// are clamped, a non-finite one counts as 0). On a controller that has not run a frame yet
+    /// this changes nothing: its first score is still taken at once.
+    pub fn carry_over(&mut self, transition_s: f32) {
+        self.carry_s = if transition_s.is_finite() {
+            transition_s.clamp(0.0, crate::score::MAX_TRANSITION_S)
+        } else {
+            0.0
+        };
+        if !self.started {
+            return;
+        }
+        for ch in &mut self.channels {
+            ch.target = ch.value;
+            ch.rate = 0.0;
+            ch.governor = Governor::Carried;
+        }
     }
 
     /// The library.
@@ -247,9 +281,14 @@ impl Controller {
         (target, gov)
     }
 
-    fn transition_of<const G: usize, const B: usize>(score: &Score<G, B>, gov: Governor) -> f32 {
+    fn transition_of<const G: usize, const B: usize>(
+        score: &Score<G, B>,
+        gov: Governor,
+        carry_s: f32,
+    ) -> f32 {
         match gov {
             Governor::Rest => 0.0,
+            Governor::Carried => carry_s,
             Governor::Gesture(tier, i) => score
                 .gestures(tier)
                 .get(i as usize)
@@ -265,22 +304,23 @@ impl Controller {
         dt_s: f32,
     ) -> (MotorCommand, Phonation) {
         let (target, gov) = self.targets(score, t_s);
+        let carry_s = self.carry_s;
         for k in 0..CHANNELS {
             let ch = &mut self.channels[k];
             if gov[k] != ch.governor || target[k] != ch.target {
                 // The gesture that takes the channel sets the pace; a channel handed back moves
                 // at the pace of the gesture that lets it go.
                 let transition = match gov[k] {
-                    Governor::Rest => Self::transition_of(score, ch.governor),
+                    Governor::Rest => Self::transition_of(score, ch.governor, carry_s),
                     g => {
-                        let new = Self::transition_of(score, g);
+                        let new = Self::transition_of(score, g, carry_s);
                         let handed_back = matches!(
                             (ch.governor, g),
                             (Governor::Gesture(old, _), Governor::Gesture(Tier::Vowel, _))
                                 if old != Tier::Vowel
                         );
                         if handed_back {
-                            Self::transition_of(score, ch.governor)
+                            Self::transition_of(score, ch.governor, carry_s)
                         } else {
                             new
                         }
@@ -514,6 +554,82 @@ mod tests {
         assert_eq!(at(0.69).1.velum_cm2, 0.0);
         // Without a lung-pressure contour the default applies.
         assert_eq!(at(0.3).2.lung_pressure_pa, DEFAULT_LUNG_PRESSURE_PA);
+    }
+
+    #[test]
+    fn carry_over_starts_the_next_score_from_where_the_tract_is() {
+        let s = vcv();
+        let dt = 0.001;
+        let mut c = Controller::new(LIB, &rest());
+        for k in 1..=700 {
+            c.frame(&s, k as f32 * dt, dt);
+        }
+        // [v1 k v1] ends on v1: GGP −10 mm, STY −4 mm, jaw 6°.
+        c.carry_over(0.1);
+        // An empty score: everything goes back to rest over the 100 ms carry-over, at a
+        // constant rate, instead of jumping there.
+        let rest_score: Score<8, 8> = Score::new();
+        let r: heapless::Vec<MotorCommand, 200> = (1..=150)
+            .map(|k| c.frame(&rest_score, k as f32 * dt, dt).0)
+            .collect();
+        assert!(
+            (r[0].delta_lambda_mm[0] - (-9.9)).abs() < 1e-4,
+            "{:?}",
+            r[0]
+        );
+        assert!((r[49].delta_lambda_mm[0] - (-5.0)).abs() < 1e-3);
+        assert!((r[49].delta_lambda_mm[3] - (-2.0)).abs() < 1e-3);
+        assert!((r[49].jaw_rotation_deg - 3.0).abs() < 1e-3);
+        assert!(r[101..].iter().all(|m| *m == rest()), "{:?}", r[101]);
+
+        // From rest into [v1 k v1] again: v1 is reached over the vowel's 75 ms (no jump).
+        c.carry_over(0.1);
+        let (m, _) = c.frame(&s, dt, dt);
+        assert!((m.jaw_rotation_deg - 0.08).abs() < 1e-4, "{m:?}");
+        for k in 2..=150 {
+            c.frame(&s, k as f32 * dt, dt);
+        }
+        // Carried over into [k v1] from v1: the [k] takes GGP from −10 to −16 over its own
+        // 75 ms, and the jaw, which the new vowel also sets to 6°, does not move at all.
+        c.carry_over(0.1);
+        let mut kv: Score<8, 8> = Score::new();
+        let g = |a, b, p: u16, tr| Gesture {
+            start_s: a,
+            end_s: b,
+            target: Target::Posture(PostureId(p)),
+            transition_s: tr,
+        };
+        kv.push_gesture(Tier::Vowel, g(0.0, 0.5, 0, 0.05)).unwrap();
+        kv.push_gesture(Tier::TongueBody, g(0.0, 0.3, 1, 0.075))
+            .unwrap();
+        let r: heapless::Vec<MotorCommand, 200> = (1..=100)
+            .map(|k| c.frame(&kv, k as f32 * dt, dt).0)
+            .collect();
+        assert!(
+            (r[0].delta_lambda_mm[0] - (-10.08)).abs() < 1e-3,
+            "{:?}",
+            r[0]
+        );
+        assert!((r[36].delta_lambda_mm[0] - (-12.96)).abs() < 1e-2);
+        assert!((r[80].delta_lambda_mm[0] - (-16.0)).abs() < 1e-4);
+        assert!(r.iter().all(|m| m.jaw_rotation_deg == 6.0));
+    }
+
+    #[test]
+    fn carry_over_on_a_fresh_controller_takes_the_first_score_at_once() {
+        let s = vcv();
+        let mut c = Controller::new(LIB, &rest());
+        c.carry_over(0.2);
+        let (m, _) = c.frame(&s, 0.001, 0.001);
+        assert_eq!(m.delta_lambda_mm[0], -10.0);
+        assert_eq!(m.jaw_rotation_deg, 6.0);
+        // And it runs as a controller that never heard of a carry-over.
+        let mut fresh = Controller::new(LIB, &rest());
+        fresh.frame(&s, 0.001, 0.001);
+        for k in 2..=700 {
+            let t = k as f32 * 0.001;
+            assert_eq!(c.frame(&s, t, 0.001), fresh.frame(&s, t, 0.001));
+        }
     }
 
     #[test]
