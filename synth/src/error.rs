@@ -51,6 +51,9 @@ pub enum Error {
     /// A command-line value is out of range or inconsistent.
     #[error("{0}")]
     Usage(String),
+    /// The sound device could not be opened or stopped working.
+    #[error("audio output: {0}")]
+    Device(String),
     /// A failure that is not the user's input (a bug or an unexpected state).
     #[error("internal error: {0}")]
     Internal(String),
@@ -60,7 +63,7 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Internal(_) => 1,
+            Error::Internal(_) | Error::Device(_) => 1,
             Error::Io { .. } | Error::Parse { .. } | Error::Usage(_) => 2,
             Error::Score { .. } | Error::Phonemes { .. } => 2,
         }

@@ -11,7 +11,9 @@
 //! - [`score_file`]: gestural score files in JSON and TOML, strictly validated, and back;
 //! - [`phonemes`]: the phoneme front end, text such as `aka` to a score with default timing;
 //! - [`cli`]: the subcommands of `tractus`, one module each;
-//! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape.
+//! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape;
+//! - [`realtime`]: the synthesizer inside an audio callback, steered through lock-free queues
+//!   (the sound device behind the `audio` feature).
 
 pub mod area_csv;
 pub mod cli;
@@ -20,6 +22,7 @@ pub mod error;
 pub mod midsagittal;
 pub mod output;
 pub mod phonemes;
+pub mod realtime;
 pub mod score_file;
 pub mod vowel;
 

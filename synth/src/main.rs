@@ -30,6 +30,13 @@ enum Command {
     Render(cli::render::Args),
     /// The gestural score of a phoneme text (or a checked score file), as JSON or TOML.
     Score(cli::score::Args),
+    /// Speech from a score file or phonemes through the sound card, synthesized as it plays
+    /// (needs the `audio` feature).
+    Play(cli::play::Args),
+    /// Speech on demand: commands on standard input (`say aka`, `posture a`, `f0 140`, `pause`,
+    /// `resume`, `stop`, `quit`), spoken without stopping the stream (needs the `audio`
+    /// feature).
+    Live(cli::live::Args),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +49,8 @@ fn main() -> ExitCode {
         Command::Say(args) => cli::say::run(args),
         Command::Render(args) => cli::render::run(args),
         Command::Score(args) => cli::score::run(args, &mut stdout),
+        Command::Play(args) => cli::play::run(args),
+        Command::Live(args) => cli::live::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,6 +31,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// A sample in `[-1, 1]` as 16-bit PCM: clipped to the range, scaled by 32 767 and rounded; a
+/// non-finite value is 0. The WAV files and real-time playback in 16 bits use this one
+/// conversion.
+pub fn pcm16(s: f32) -> i16 {
+    let v = if s.is_finite() {
+        s.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    (v * 32767.0).round() as i16
+}
+
 /// Encodes mono samples in `[-1, 1]` as 16-bit PCM WAV bytes. Values outside are clipped.
 pub fn wav_bytes(samples: &[f32], sample_rate_hz: u32) -> Result<Vec<u8>> {
     let spec = hound::WavSpec {
@@ -44,12 +56,7 @@ pub fn wav_bytes(samples: &[f32], sample_rate_hz: u32) -> Result<Vec<u8>> {
         let mut w = hound::WavWriter::new(&mut cursor, spec)
             .map_err(|e| Error::Internal(format!("WAV encoder: {e}")))?;
         for &s in samples {
-            let v = if s.is_finite() {
-                s.clamp(-1.0, 1.0)
-            } else {
-                0.0
-            };
-            w.write_sample((v * 32767.0).round() as i16)
+            w.write_sample(pcm16(s))
                 .map_err(|e| Error::Internal(format!("WAV encoder: {e}")))?;
         }
         w.finalize()

@@ -2,6 +2,8 @@
 //! arguments, dispatches, and turns an [`Error`](crate::Error) into its message and exit code.
 
 pub mod formants;
+pub mod live;
+pub mod play;
 pub mod posture;
 pub mod render;
 pub mod say;

@@ -395,7 +395,7 @@ fn posture_names<L: PostureNames + ?Sized>(lib: &L) -> impl Iterator<Item = &str
 }
 
 /// "unknown posture `kback` — did you mean `k_back`?", or the list of postures.
-fn unknown_posture<L: PostureNames + ?Sized>(name: &str, lib: &L) -> String {
+pub(crate) fn unknown_posture<L: PostureNames + ?Sized>(name: &str, lib: &L) -> String {
     match nearest(name, posture_names(lib)) {
         Some(n) => format!("unknown posture {} — did you mean `{n}`?", quoted(name)),
         None => {

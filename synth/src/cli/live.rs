@@ -1,0 +1,231 @@
+//! `tractus live`: speech on demand. Commands are read from standard input, one a line, and
+//! carried out while the stream keeps running:
+//!
+//! | command | what it does |
+//! |---|---|
+//! | `say PHONEMES` | says the phonemes (as `tractus say`) after what is being said |
+//! | `score FILE` | says a score file (JSON or TOML) after what is being said |
+//! | `posture NAME` | stops speaking and holds a posture of the library (`a`, `i`, `k_back`, `s`, …) |
+//! | `f0 HZ`, `f0 off` | sets f0 for everything said from now on (30–1000 Hz), or follows the scores again |
+//! | `pause`, `resume` | fades out and freezes the tract where it is; goes on from there |
+//! | `stop` | stops speaking now and drops what is waiting; the stream goes on |
+//! | `quit` | finishes what is being said and waiting, then ends (so does the end of the input) |
+//! | `help` | lists the commands |
+//!
+//! Blank lines and lines starting with `#` are skipped. A line that is not a command, or
+//! asks for something impossible, gets an error on stderr naming the line and the valid
+//! commands, and the stream goes on. At the end, the same report as `tractus play`.
+//!
+//! Like `play`, this needs the `audio` feature; without it, it says so and exits with code 2.
+
+use crate::cli::play::DeviceArgs;
+use crate::error::Result;
+use clap::Args as ClapArgs;
+use std::path::PathBuf;
+
+/// The commands, for messages.
+pub const COMMANDS: &str = "say PHONEMES, score FILE, posture NAME, f0 HZ, f0 off, pause, \
+    resume, stop, quit, help";
+
+/// Arguments of `tractus live`.
+#[derive(Clone, Debug, ClapArgs)]
+pub struct Args {
+    /// The sound device.
+    #[command(flatten)]
+    pub device: DeviceArgs,
+}
+
+/// One line of input.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LiveCommand {
+    /// Say phonemes.
+    Say(String),
+    /// Say a score file.
+    Score(PathBuf),
+    /// Hold a posture.
+    Posture(String),
+    /// Set (or with `None` clear) the f0 override, Hz.
+    F0(Option<f32>),
+    /// Pause.
+    Pause,
+    /// Resume.
+    Resume,
+    /// Stop speaking.
+    Stop,
+    /// Finish and end.
+    Quit,
+    /// List the commands.
+    Help,
+    /// A blank line or a comment.
+    Nothing,
+}
+
+/// Reads one line; the error says what is wrong and lists the commands.
+pub fn parse(line: &str) -> std::result::Result<LiveCommand, String> {
+    let line = line.trim();
+    if line.is_empty() || line.starts_with('#') {
+        return Ok(LiveCommand::Nothing);
+    }
+    let (word, rest) = match line.split_once(char::is_whitespace) {
+        Some((w, r)) => (w, r.trim()),
+        None => (line, ""),
+    };
+    let bare = |c: LiveCommand| {
+        if rest.is_empty() {
+            Ok(c)
+        } else {
+            Err(format!("`{word}` takes nothing after it"))
+        }
+    };
+    let needs = |what: &str| format!("`{word}` needs {what}");
+    match word {
+        "say" if rest.is_empty() => Err(needs("phonemes, e.g. `say aka`")),
+        "say" => Ok(LiveCommand::Say(rest.to_owned())),
+        "score" if rest.is_empty() => Err(needs("a score file, e.g. `score aka.json`")),
+        "score" => Ok(LiveCommand::Score(PathBuf::from(rest))),
+        "posture" if rest.is_empty() || rest.contains(char::is_whitespace) => {
+            Err(needs("one posture name, e.g. `posture a`"))
+        }
+        "posture" => Ok(LiveCommand::Posture(rest.to_owned())),
+        "f0" => match rest {
+            "off" => Ok(LiveCommand::F0(None)),
+            _ => match rest.parse::<f32>() {
+                Ok(f) if f.is_finite() => Ok(LiveCommand::F0(Some(f))),
+                _ => Err(needs(
+                    "a frequency in Hz (30 to 1000) or `off`, e.g. `f0 140`",
+                )),
+            },
+        },
+        "pause" => bare(LiveCommand::Pause),
+        "resume" => bare(LiveCommand::Resume),
+        "stop" => bare(LiveCommand::Stop),
+        "quit" | "exit" => bare(LiveCommand::Quit),
+        "help" => bare(LiveCommand::Help),
+        _ => Err(format!(
+            "unknown command {}",
+            crate::score_file::quoted(word)
+        )),
+    }
+    .map_err(|e| format!("{e}; the commands are {COMMANDS}"))
+}
+
+/// Runs `tractus live`.
+#[cfg(not(feature = "audio"))]
+pub fn run(_args: &Args) -> Result<()> {
+    Err(crate::error::Error::Usage(
+        crate::cli::play::NO_AUDIO.to_owned(),
+    ))
+}
+
+/// Runs `tractus live`, reading commands from standard input.
+#[cfg(feature = "audio")]
+pub fn run(args: &Args) -> Result<()> {
+    use crate::engine::EngineSettings;
+    use crate::realtime::{self, device::Output};
+    use std::io::{BufRead, IsTerminal};
+    use std::time::Duration;
+
+    let request = args.device.request()?;
+    let output = Output::open_default(&request)?;
+    let settings = EngineSettings {
+        sample_rate_hz: output.sample_rate_hz(),
+        ..EngineSettings::default()
+    };
+    let (mut controls, renderer) = realtime::channel(&settings)?;
+    let stdin = std::io::stdin();
+    if stdin.is_terminal() {
+        eprintln!("tractus live on {output}\ncommands: {COMMANDS}");
+    }
+    let playing = output.start(renderer)?;
+    for (i, line) in stdin.lock().lines().enumerate() {
+        let line = line.map_err(|e| crate::error::Error::io("<stdin>", e))?;
+        match parse(&line) {
+            Ok(LiveCommand::Quit) => break,
+            Ok(LiveCommand::Help) => eprintln!("commands: {COMMANDS}"),
+            Ok(c) => {
+                if let Err(e) = execute(&mut controls, c) {
+                    eprintln!("tractus live: line {}: {e}", i + 1);
+                }
+            }
+            Err(e) => eprintln!("tractus live: line {}: {e}", i + 1),
+        }
+        controls.collect();
+    }
+    let stall = Duration::from_secs(2);
+    let sent = controls.utterances_sent();
+    controls.wait_until(|s| s.utterances_ended >= sent, stall)?;
+    controls.drain(0.1, stall)?;
+    controls.stop()?;
+    controls.wait_until(|s| s.stopped, stall)?;
+    drop(playing);
+    controls.collect();
+    eprintln!(
+        "tractus: {}",
+        crate::cli::play::report(&controls.stats(), settings.sample_rate_hz)
+    );
+    Ok(())
+}
+
+/// Carries out one command (not `quit` or `help`).
+#[cfg(feature = "audio")]
+fn execute(controls: &mut crate::realtime::Controls, c: LiveCommand) -> Result<()> {
+    use crate::{phonemes, score_file};
+    use tractus_core::LIBRARY;
+    match c {
+        LiveCommand::Say(text) => controls.speak(phonemes::score(&text, &LIBRARY)?),
+        LiveCommand::Score(path) => controls.speak(score_file::read_score(&path, &LIBRARY)?),
+        LiveCommand::Posture(name) => controls.hold(&name),
+        LiveCommand::F0(f) => controls.set_f0(f),
+        LiveCommand::Pause => controls.pause(),
+        LiveCommand::Resume => controls.resume(),
+        LiveCommand::Stop => controls.hush(),
+        LiveCommand::Quit | LiveCommand::Help | LiveCommand::Nothing => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commands_read_as_documented() {
+        use LiveCommand::*;
+        let ok = |l: &str| parse(l).unwrap();
+        assert_eq!(ok("say aka"), Say("aka".into()));
+        assert_eq!(ok("  say   i k a  "), Say("i k a".into()));
+        assert_eq!(
+            ok("score examples/scores/aka.json"),
+            Score("examples/scores/aka.json".into())
+        );
+        assert_eq!(ok("posture a"), Posture("a".into()));
+        assert_eq!(ok("f0 140"), F0(Some(140.0)));
+        assert_eq!(ok("f0 off"), F0(None));
+        assert_eq!(ok("pause"), Pause);
+        assert_eq!(ok("resume"), Resume);
+        assert_eq!(ok("stop"), Stop);
+        assert_eq!(ok("quit"), Quit);
+        assert_eq!(ok("help"), Help);
+        assert_eq!(ok(""), Nothing);
+        assert_eq!(ok("   "), Nothing);
+        assert_eq!(ok("# a comment"), Nothing);
+    }
+
+    #[test]
+    fn a_bad_line_says_what_is_wrong_and_what_is_valid() {
+        for (line, needle) in [
+            ("sing aka", "unknown command `sing`"),
+            ("say", "`say` needs phonemes"),
+            ("f0 high", "`f0` needs a frequency in Hz"),
+            ("f0", "`f0` needs a frequency"),
+            ("f0 nan", "`f0` needs a frequency"),
+            ("posture", "`posture` needs one posture name"),
+            ("posture a i", "`posture` needs one posture name"),
+            ("pause now", "`pause` takes nothing after it"),
+            ("score", "`score` needs a score file"),
+        ] {
+            let e = parse(line).unwrap_err();
+            assert!(e.contains(needle), "{line}: {e}");
+            assert!(e.ends_with(COMMANDS), "{line}: {e}");
+        }
+    }
+}

@@ -1,0 +1,276 @@
+//! The real audio path end to end: cpal's stream on ALSA's default device, which the
+//! repository's `tests/alsa/file-sink.conf` turns into a file, and the samples that reached the
+//! file compared with the offline rendering of the same score — bit for bit in f32, and after
+//! the same 16-bit conversion as the WAV files in i16. Needs `--features audio`.
+//!
+//! The sink is not paced (it takes frames as fast as the callback makes them), so each run
+//! stops once the utterance has been said and some silence after it.
+
+#[path = "support/audio.rs"]
+mod audio;
+
+use audio::{is_child, read_f32, read_i16, run_in_child, scratch_dir};
+use std::path::Path;
+use std::time::Duration;
+use tractus_core::LIBRARY;
+use tractus_synth::engine::{self, EngineSettings};
+use tractus_synth::output::pcm16;
+use tractus_synth::realtime::device::{Output, Request, SampleFormat};
+use tractus_synth::realtime::{self, unit_sample};
+use tractus_synth::{HostScore, phonemes};
+
+/// The offline rendering of `score` at `rate`, in output units.
+fn offline(score: &HostScore, rate: u32) -> Vec<f32> {
+    let settings = EngineSettings {
+        sample_rate_hz: rate,
+        ..EngineSettings::default()
+    };
+    engine::render(score, &settings, false, &mut |_| {})
+        .unwrap()
+        .samples
+        .iter()
+        .map(|&p| unit_sample(p, 1.0))
+        .collect()
+}
+
+/// Plays `text` through the device as `request` asks, then checks what reached the file.
+fn play_and_compare(text: &str, request: Request, sink: &Path) {
+    let score = phonemes::score(text, &LIBRARY).unwrap();
+    let output = Output::open_default(&request).unwrap();
+    assert_eq!(Some(output.sample_rate_hz()), request.sample_rate_hz);
+    assert_eq!(Some(output.channels()), request.channels);
+    assert_eq!(Some(output.format()), request.format);
+    assert_eq!(output.buffer_frames(), request.buffer_frames);
+    let rate = output.sample_rate_hz();
+    let channels = output.channels() as usize;
+    let settings = EngineSettings {
+        sample_rate_hz: rate,
+        ..EngineSettings::default()
+    };
+    let reference = offline(&score, rate);
+    let (mut controls, renderer) = realtime::channel(&settings).unwrap();
+    controls.speak(score).unwrap();
+    println!("{output}");
+    let playing = output.start(renderer).unwrap();
+    let n = reference.len() as u64;
+    let stall = Duration::from_secs(5);
+    controls
+        .wait_until(|s| s.utterances_ended >= 1 && s.frames >= n + 4096, stall)
+        .unwrap();
+    controls.stop().unwrap();
+    controls.wait_until(|s| s.stopped, stall).unwrap();
+    drop(playing);
+    controls.collect();
+    assert_eq!(controls.scores_out(), 0, "the score came back to be freed");
+    let s = controls.stats();
+    println!("{s:?}");
+    println!(
+        "{}",
+        tractus_synth::cli::play::report(&s, settings.sample_rate_hz)
+    );
+    assert_eq!(s.utterances_completed, 1);
+    assert!(s.callbacks > n / 256, "{} callbacks", s.callbacks);
+    assert_eq!(
+        (
+            s.xruns,
+            s.stream_errors,
+            s.non_finite,
+            s.lost_scores,
+            s.refused
+        ),
+        (0, 0, 0, 0, 0)
+    );
+
+    // Every frame handed to the device is in the file, interleaved, from the first callback on.
+    let frames_in_file;
+    match request.format {
+        Some(SampleFormat::F32) => {
+            let x = read_f32(sink);
+            assert_eq!(x.len() % channels, 0);
+            frames_in_file = x.len() / channels;
+            for (k, frame) in x.chunks_exact(channels).enumerate() {
+                let want = reference.get(k).copied().unwrap_or(0.0);
+                assert!(
+                    frame.iter().all(|v| v.to_bits() == want.to_bits()),
+                    "frame {k}: {frame:?}, offline {want}"
+                );
+            }
+        }
+        Some(SampleFormat::I16) => {
+            let x = read_i16(sink);
+            assert_eq!(x.len() % channels, 0);
+            frames_in_file = x.len() / channels;
+            for (k, frame) in x.chunks_exact(channels).enumerate() {
+                let want = reference.get(k).map_or(0, |&v| pcm16(v));
+                assert!(
+                    frame.iter().all(|&v| v == want),
+                    "frame {k}: {frame:?}, offline {want}"
+                );
+            }
+        }
+        None => unreachable!(),
+    }
+    assert!(
+        frames_in_file as u64 >= n + 4096,
+        "{frames_in_file} frames in the file, {n} in the utterance"
+    );
+    let peak = reference.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    assert!(peak > 0.01, "[{text}] is nearly silent: peak {peak}");
+    println!("{frames_in_file} frames reached the file; the first {n} equal the offline rendering");
+}
+
+#[test]
+fn f32_stereo_samples_are_the_offline_rendering() {
+    const NAME: &str = "f32_stereo_samples_are_the_offline_rendering";
+    if is_child(NAME) {
+        let sink = std::env::var_os(audio::SINK_FILE_VAR).unwrap();
+        let request = Request {
+            sample_rate_hz: Some(44_100),
+            buffer_frames: Some(256),
+            channels: Some(2),
+            format: Some(SampleFormat::F32),
+        };
+        play_and_compare("aka", request, Path::new(&sink));
+        return;
+    }
+    let dir = scratch_dir("f32");
+    run_in_child(NAME, &dir.join("out.raw"));
+}
+
+#[test]
+fn i16_mono_samples_are_the_offline_rendering_in_16_bits() {
+    const NAME: &str = "i16_mono_samples_are_the_offline_rendering_in_16_bits";
+    if is_child(NAME) {
+        let sink = std::env::var_os(audio::SINK_FILE_VAR).unwrap();
+        let request = Request {
+            sample_rate_hz: Some(16_000),
+            buffer_frames: Some(100),
+            channels: Some(1),
+            format: Some(SampleFormat::I16),
+        };
+        play_and_compare("iki", request, Path::new(&sink));
+        return;
+    }
+    let dir = scratch_dir("i16");
+    run_in_child(NAME, &dir.join("out.raw"));
+}
+
+/// `tractus play` itself: the binary as a user runs it, on the device's default
+/// configuration (which it reports), the score file's samples in the file.
+#[test]
+fn tractus_play_puts_the_score_on_the_device() {
+    let dir = scratch_dir("play");
+    let sink = dir.join("out.raw");
+    let score_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scores/aka.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tractus"))
+        .arg("play")
+        .arg(&score_path)
+        .args(["--buffer", "512"])
+        .env("ALSA_CONFIG_PATH", audio::sink_config())
+        .env(audio::SINK_FILE_VAR, &sink)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert!(out.status.success(), "{stderr}");
+    // "playing … on Default Audio Device: 48000 Hz, 2 channels, f32, 512-frame buffer"
+    let line = stderr.lines().find(|l| l.contains("playing")).unwrap();
+    let rate: u32 = line
+        .split(" Hz")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no rate in `{line}`"));
+    let channels: usize = line
+        .split(" channel")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no channel count in `{line}`"));
+    assert!(line.ends_with("512-frame buffer"), "{line}");
+    let report = stderr.lines().last().unwrap();
+    assert!(report.contains(" 0 underruns"), "{report}");
+    assert!(report.contains(" 0 clipped samples"), "{report}");
+
+    let score = tractus_synth::read_score(&score_path, &LIBRARY).unwrap();
+    let reference = offline(&score, rate);
+    let frames: Vec<Vec<f32>> = if line.contains(", f32,") {
+        read_f32(&sink)
+            .chunks_exact(channels)
+            .map(<[f32]>::to_vec)
+            .collect()
+    } else {
+        assert!(line.contains(", i16,"), "{line}");
+        read_i16(&sink)
+            .chunks_exact(channels)
+            .map(|f| f.iter().map(|&v| v as f32).collect())
+            .collect()
+    };
+    assert!(frames.len() > reference.len());
+    for (k, frame) in frames.iter().enumerate() {
+        let want = reference.get(k).copied().unwrap_or(0.0);
+        let want = if line.contains(", f32,") {
+            want
+        } else {
+            pcm16(want) as f32
+        };
+        assert!(
+            frame.iter().all(|v| v.to_bits() == want.to_bits()),
+            "frame {k}: {frame:?}, offline {want}"
+        );
+    }
+}
+
+/// `tractus live` with commands on stdin: a bad line gets an error naming the valid commands
+/// and the stream goes on; the first utterance is the offline rendering, the next follows it.
+#[test]
+fn tractus_live_speaks_the_commands_it_reads() {
+    use std::io::Write;
+    let dir = scratch_dir("live");
+    let sink = dir.join("out.raw");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tractus"))
+        .args(["live", "--rate", "22050", "--buffer", "128"])
+        .env("ALSA_CONFIG_PATH", audio::sink_config())
+        .env(audio::SINK_FILE_VAR, &sink)
+        .stdin(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"say aka\nsing aka\nf0 9000\n\n# comment\nsay iki\n")
+        .unwrap();
+    // The end of the input is `quit`: what was asked for is said first.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("line 2: unknown command `sing`; the commands are say PHONEMES"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("line 3: f0 9000 Hz is out of range"),
+        "{stderr}"
+    );
+    let report = stderr.lines().last().unwrap();
+    assert!(report.contains(" 0 underruns"), "{report}");
+
+    // The device's default here is f32 stereo; live asked for 22 050 Hz.
+    let x = read_f32(&sink);
+    let left: Vec<f32> = x.iter().step_by(2).copied().collect();
+    let aka = offline(&phonemes::score("aka", &LIBRARY).unwrap(), 22_050);
+    let iki = offline(&phonemes::score("iki", &LIBRARY).unwrap(), 22_050);
+    assert!(left.len() >= aka.len() + iki.len());
+    assert_eq!(&left[..aka.len()], &aka[..]);
+    let rms = |v: &[f32]| (v.iter().map(|a| a * a).sum::<f32>() / v.len() as f32).sqrt();
+    let second = &left[aka.len()..aka.len() + iki.len()];
+    assert!(
+        rms(second) > 0.3 * rms(&iki),
+        "[iki] after [aka]: rms {} vs {} offline",
+        rms(second),
+        rms(&iki)
+    );
+}
