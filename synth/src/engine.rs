@@ -3,7 +3,9 @@
 //!
 //! The loop itself is [`tractus_acoustics::Synthesizer`], the same `no_std` code that real-time
 //! playback and the microcontroller build run; this module drives it over a whole score, adds a
-//! tail so that the last release decays, and records the trace.
+//! tail so that the last release decays, and records the trace. An observer may look at the
+//! synthesizer after every control frame ([`render_observed`]); [`Snapshots`] is one, keeping
+//! copies of the plant at chosen instants for drawings of the midsagittal shape.
 //!
 //! Units: the samples are the radiated sound pressure at the listening distance (1 m), Pa. Trace
 //! columns are listed, with their units, by [`trace_columns`] and in the README.
@@ -13,7 +15,7 @@ use tractus_acoustics::{SourceMode, Synthesizer, VoiceParams};
 use tractus_core::muscle::Muscle;
 use tractus_core::plant::PlantParams;
 use tractus_core::postures::{LIBRARY, Library};
-use tractus_core::{MAX_SECTIONS, Score, Speaker};
+use tractus_core::{MAX_SECTIONS, Plant, Score, Speaker};
 
 /// Longest utterance the engine renders, s.
 pub const MAX_DURATION_S: f32 = 600.0;
@@ -31,6 +33,9 @@ pub struct EngineSettings {
     pub tail_s: f32,
     /// The postures the score's names refer to.
     pub library: Library,
+    /// The plant's parameters (contact friction, tissue, ...); its frame and mechanics step are
+    /// set from the sample rate whatever this says. Default: [`PlantParams::default`].
+    pub plant: PlantParams,
 }
 
 impl Default for EngineSettings {
@@ -39,6 +44,7 @@ impl Default for EngineSettings {
             sample_rate_hz: 44_100,
             tail_s: TAIL_S,
             library: LIBRARY,
+            plant: PlantParams::default(),
         }
     }
 }
@@ -75,7 +81,7 @@ impl EngineSettings {
             &Speaker::generic_male(),
             self.library,
             self.voice_params(),
-            PlantParams::default(),
+            self.plant,
         )
         .map_err(|e| Error::Internal(format!("synthesizer: {e}")))
     }
@@ -308,6 +314,18 @@ pub fn render<const G: usize, const B: usize>(
     trace: bool,
     progress: &mut dyn FnMut(f32),
 ) -> Result<Rendering> {
+    render_observed(score, settings, trace, &mut |_| {}, progress)
+}
+
+/// As [`render`], and calls `observe` with the synthesizer after every control frame (the plant's
+/// [`time_s`](Plant::time_s) is then the frame's end).
+pub fn render_observed<const G: usize, const B: usize>(
+    score: &Score<G, B>,
+    settings: &EngineSettings,
+    trace: bool,
+    observe: &mut dyn FnMut(&Synthesizer),
+    progress: &mut dyn FnMut(f32),
+) -> Result<Rendering> {
     let total = rendered_samples(score, settings)?;
     let mut synth = settings.synthesizer()?;
     let frame = synth.frame_samples();
@@ -334,6 +352,7 @@ pub fn render<const G: usize, const B: usize>(
                 t.rows.push(trace_row(&synth, &means, sections));
             }
         }
+        observe(&synth);
         done += n;
         if done >= next_report {
             progress(done as f32 / total as f32);
@@ -355,4 +374,53 @@ pub fn render<const G: usize, const B: usize>(
         sample_rate_hz: settings.sample_rate_hz,
         trace: tr,
     })
+}
+
+/// Copies of the plant at chosen instants of a render: an observer for [`render_observed`].
+///
+/// The copy for an instant `t` (s) is the plant at the end of the first control frame that ends
+/// at or after `t`, so it lags `t` by less than one frame (about 1 ms); an instant after the
+/// render's end gets no copy.
+#[derive(Clone, Debug, Default)]
+pub struct Snapshots {
+    /// The instants still to take, s, latest first.
+    pending: Vec<f32>,
+    /// `(asked-for instant, plant)`, in time order.
+    taken: Vec<(f32, Plant)>,
+}
+
+impl Snapshots {
+    /// An observer that keeps the plant at each of `times_s` (any order; repeats are taken once).
+    pub fn new(times_s: &[f32]) -> Self {
+        let mut pending: Vec<f32> = times_s.iter().copied().filter(|t| t.is_finite()).collect();
+        pending.sort_by(|a, b| b.total_cmp(a));
+        pending.dedup();
+        Snapshots {
+            pending,
+            taken: Vec::new(),
+        }
+    }
+
+    /// Looks at the synthesizer after a control frame.
+    pub fn observe(&mut self, synth: &Synthesizer) {
+        let now = synth.plant().time_s();
+        while let Some(&t) = self.pending.last() {
+            // The plant's clock is f64; an instant counts as reached within a microsecond.
+            if now + 1e-6 < f64::from(t) {
+                break;
+            }
+            self.pending.pop();
+            self.taken.push((t, synth.plant().clone()));
+        }
+    }
+
+    /// The copies taken, `(instant s, plant)`, in time order.
+    pub fn taken(&self) -> &[(f32, Plant)] {
+        &self.taken
+    }
+
+    /// The copies taken, by value.
+    pub fn into_taken(self) -> Vec<(f32, Plant)> {
+        self.taken
+    }
 }

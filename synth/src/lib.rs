@@ -9,7 +9,10 @@
 //! - [`engine`]: gestural scores rendered through controller, plant and acoustics, with traces;
 //! - [`vowel`]: sustained vowels from an area function by the time-domain model;
 //! - [`cli`]: the subcommands of `tractus`, one module each;
-//! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape.
+//! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape;
+//! - [`stft`]: the short-time Fourier transform behind the spectrograms;
+//! - [`plots`]: every plot of a render (midsagittal shapes, node trajectories, the area
+//!   function over time, waveform, spectrogram and formant track) as SVG files.
 
 pub mod area_csv;
 pub mod cli;
@@ -17,6 +20,8 @@ pub mod engine;
 pub mod error;
 pub mod midsagittal;
 pub mod output;
+pub mod plots;
+pub mod stft;
 pub mod vowel;
 
 pub use error::{Error, Result};

@@ -4,7 +4,8 @@
 //! semi-polar grid lines as measured, and the outline nodes in contact.
 //!
 //! Drawn with plotters' SVG backend on a millimetre grid (Tractus frame: x toward the lips, y
-//! up; 1 mm = `PX_PER_MM` px) and no text, so no system font is needed.
+//! up; 1 mm = `PX_PER_MM` px). The only text is an optional title ([`svg_titled`]), written as
+//! an SVG `<text>` element, so no font file is needed.
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;
@@ -70,7 +71,19 @@ pub fn svg(plant: &Plant) -> Result<String> {
     let w = ((x1 - x0) * PX_PER_MM) as u32;
     let h = ((y1 - y0) * PX_PER_MM) as u32;
     let mut buf = String::new();
-    draw(plant, &mut buf, (w, h)).map_err(|e| Error::Internal(format!("drawing the SVG: {e}")))?;
+    draw(plant, &mut buf, (w, h), None)
+        .map_err(|e| Error::Internal(format!("drawing the SVG: {e}")))?;
+    Ok(buf)
+}
+
+/// As [`svg`], with `title` written in the top left corner.
+pub fn svg_titled(plant: &Plant, title: &str) -> Result<String> {
+    let (x0, x1, y0, y1) = VIEW;
+    let w = ((x1 - x0) * PX_PER_MM) as u32;
+    let h = ((y1 - y0) * PX_PER_MM) as u32;
+    let mut buf = String::new();
+    draw(plant, &mut buf, (w, h), Some(title))
+        .map_err(|e| Error::Internal(format!("drawing the SVG: {e}")))?;
     Ok(buf)
 }
 
@@ -78,6 +91,7 @@ fn draw(
     plant: &Plant,
     buf: &mut String,
     size: (u32, u32),
+    title: Option<&str>,
 ) -> std::result::Result<(), Box<dyn std::error::Error>> {
     let (x0, x1, y0, y1) = VIEW;
     let root = SVGBackend::with_string(buf, size).into_drawing_area();
@@ -212,6 +226,13 @@ fn draw(
                 RGBColor(220, 0, 0).filled(),
             )))?;
         }
+    }
+    if let Some(title) = title {
+        root.draw(&Text::new(
+            title.to_string(),
+            (12, 12),
+            ("sans-serif", 22).into_font().color(&BLACK),
+        ))?;
     }
     root.present()?;
     Ok(())
