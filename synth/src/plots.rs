@@ -293,14 +293,24 @@ pub struct Plots {
 }
 
 impl Plots {
-    /// Writes every figure into the directory (created if missing), each file atomically.
+    /// Writes every figure into the directory (created if missing), each file atomically; on
+    /// a failure the files already written (and a directory it created) are removed again.
     /// Returns the paths written.
     pub fn write(&self) -> Result<Vec<PathBuf>> {
+        let existed = self.dir.is_dir();
         std::fs::create_dir_all(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
         let mut paths = Vec::with_capacity(self.files.len());
         for (name, fig) in &self.files {
             let path = self.dir.join(name);
-            output::write_atomic(&path, fig.svg.as_bytes())?;
+            if let Err(e) = output::write_atomic(&path, fig.svg.as_bytes()) {
+                for p in &paths {
+                    let _ = std::fs::remove_file(p);
+                }
+                if !existed {
+                    let _ = std::fs::remove_dir(&self.dir);
+                }
+                return Err(e);
+            }
             paths.push(path);
         }
         Ok(paths)

@@ -1,4 +1,5 @@
-//! `tractus render SCORE -o OUT.wav [--rate HZ] [--trace TRACE.csv]`: a gestural score file
+//! `tractus render SCORE -o OUT.wav [--rate HZ] [--trace TRACE.csv] [--plot DIR [--plot-times
+//! MS,...]]`: a gestural score file
 //! (JSON or TOML, `docs/scores.md`) rendered to speech by the engine ([`crate::engine`]):
 //! controller, biomechanical plant, area function and the time-domain acoustics, one control
 //! frame after another.
@@ -6,14 +7,18 @@
 //! The WAV is mono 16-bit PCM at `--rate` (default 44 100 Hz); full scale is
 //! [`FULL_SCALE_PA`] of radiated sound pressure at 1 m (a louder render is scaled down to fit
 //! and the command says so). `--trace` writes one CSV row per control frame with every
-//! internal signal (columns in [`crate::engine::trace_columns`] and the README). On a terminal,
+//! internal signal (columns in [`crate::engine::trace_columns`] and the README). `--plot` writes
+//! the SVG plots of [`crate::plots`] into a directory (created if missing): the midsagittal
+//! shape at the instants of `--plot-times` (milliseconds, comma-separated; by default each
+//! vowel's and consonant's hold middle), the tongue surface node trajectories, the area function
+//! over time and the waveform with its spectrogram and formant track. On a terminal,
 //! a progress bar on stderr follows long renders. The score is read and checked before anything
 //! is rendered, and nothing is written unless the whole render succeeds.
 
 use crate::cli::vowel::FULL_SCALE_PA;
 use crate::engine::{self, EngineSettings, Rendering};
 use crate::error::{Error, Result};
-use crate::{output, score_file};
+use crate::{output, plots, score_file};
 use clap::Args as ClapArgs;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -31,6 +36,14 @@ pub struct OutputArgs {
     /// Also write the per-frame trace of every internal signal as CSV.
     #[arg(long, value_name = "TRACE.csv")]
     pub trace: Option<PathBuf>,
+    /// Also write SVG plots (midsagittal shapes, node trajectories, area function, waveform
+    /// with spectrogram and formants) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Instants of the midsagittal plots, ms, comma-separated (default: each vowel's and
+    /// consonant's hold middle). Needs --plot.
+    #[arg(long = "plot-times", value_name = "MS,...", requires = "plot")]
+    pub plot_times: Option<String>,
 }
 
 /// Arguments of `tractus render`.
@@ -62,6 +75,17 @@ impl OutputArgs {
                 "--trace and -o name the same file, {}",
                 t.display()
             )));
+        }
+        if let Some(d) = &self.plot
+            && (d == &self.output || Some(d) == self.trace.as_ref())
+        {
+            return Err(Error::Usage(format!(
+                "--plot names the directory {}, which is also an output file",
+                d.display()
+            )));
+        }
+        if let Some(t) = &self.plot_times {
+            plots::parse_times_ms(t)?;
         }
         Ok(EngineSettings {
             sample_rate_hz: rate,
@@ -112,8 +136,8 @@ impl Progress {
     }
 }
 
-/// Renders `score` and writes the WAV (and the trace) of `out`; `what` names the utterance in
-/// messages.
+/// Renders `score` and writes the WAV (and the trace and plots) of `out`; `what` names the
+/// utterance in messages. The plot directory and instants are checked before the render.
 pub fn render_and_write<const G: usize, const B: usize>(
     score: &Score<G, B>,
     out: &OutputArgs,
@@ -121,14 +145,49 @@ pub fn render_and_write<const G: usize, const B: usize>(
 ) -> Result<()> {
     let settings = out.settings()?;
     // Refuse an over-long utterance before any work.
-    engine::rendered_samples(score, &settings)?;
+    let n = engine::rendered_samples(score, &settings)?;
+    let rendered_s = n as f32 / settings.sample_rate_hz as f32;
+    let times = out
+        .plot_times
+        .as_deref()
+        .map(plots::parse_times_ms)
+        .transpose()?;
+    let mut job = match &out.plot {
+        Some(dir) => Some(plots::PlotJob::new(
+            dir,
+            times.as_deref(),
+            score,
+            rendered_s,
+        )?),
+        None => None,
+    };
     let mut bar = Progress::new(&format!("rendering {what}"));
-    let rendering = engine::render(score, &settings, out.trace.is_some(), &mut |f| {
-        bar.update(f)
-    });
+    let rendering = engine::render_observed(
+        score,
+        &settings,
+        out.trace.is_some() || job.is_some(),
+        &mut |s| {
+            if let Some(j) = job.as_mut() {
+                j.observe(s)
+            }
+        },
+        &mut |f| bar.update(f),
+    );
     bar.finish();
     let rendering = rendering?;
-    write_outputs(&rendering, out, what)
+    let plots = job.map(|j| j.finish(&rendering)).transpose()?;
+    write_outputs(&rendering, out, what)?;
+    if let Some(p) = plots
+        && let Err(e) = p.write()
+    {
+        // All or nothing: the WAV and trace go too.
+        let _ = std::fs::remove_file(&out.output);
+        if let Some(path) = &out.trace {
+            let _ = std::fs::remove_file(path);
+        }
+        return Err(e);
+    }
+    Ok(())
 }
 
 fn write_outputs(r: &Rendering, out: &OutputArgs, what: &str) -> Result<()> {

@@ -1,7 +1,9 @@
-//! `tractus say PHONEMES -o OUT.wav [--rate HZ] [--trace TRACE.csv]`: speech from a phoneme
+//! `tractus say PHONEMES -o OUT.wav [--rate HZ] [--trace TRACE.csv] [--plot DIR [--plot-times
+//! MS,...]]`: speech from a phoneme
 //! text. The phoneme front end ([`crate::phonemes`]) builds the gestural score with the timing
 //! of the seed's Table 1 and natural f0 and lung-pressure contours (`tractus score PHONEMES`
-//! prints it), and the engine renders it as `tractus render` does.
+//! prints it), and the engine renders it as `tractus render` does, with the same trace and
+//! plots.
 //!
 //! `PHONEMES` may be one word (`aka`, `aʃa`) or several arguments (`i k a`), which are joined
 //! with spaces.
