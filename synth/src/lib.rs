@@ -13,6 +13,7 @@
 //! - [`cli`]: the subcommands of `tractus`, one module each;
 //! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape;
 //! - [`stft`]: the short-time Fourier transform behind the spectrograms;
+//! - [`loops`]: the loops experiment of the seed, [ɑkɑ] [iki] [uku] [ikɑ], measured;
 //! - [`plots`]: every plot of a render (midsagittal shapes, node trajectories, the area
 //!   function over time, waveform, spectrogram and formant track) as SVG files.
 
@@ -20,6 +21,7 @@ pub mod area_csv;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod loops;
 pub mod midsagittal;
 pub mod output;
 pub mod phonemes;

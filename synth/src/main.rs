@@ -30,6 +30,9 @@ enum Command {
     Render(cli::render::Args),
     /// The gestural score of a phoneme text (or a checked score file), as JSON or TOML.
     Score(cli::score::Args),
+    /// The loops experiment: tongue-body paths in [ɑkɑ], [iki], [uku], [ikɑ], their loops and
+    /// sliding along the palate, beside the published simulation's.
+    Loops(cli::loops::Args),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +45,7 @@ fn main() -> ExitCode {
         Command::Say(args) => cli::say::run(args),
         Command::Render(args) => cli::render::run(args),
         Command::Score(args) => cli::score::run(args, &mut stdout),
+        Command::Loops(args) => cli::loops::run(args, &mut stdout),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

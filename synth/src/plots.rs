@@ -54,7 +54,7 @@ pub struct Panel {
 
 impl Panel {
     /// The panel of a plotters chart over `x` and `y`.
-    fn of<DB: DrawingBackend>(
+    pub(crate) fn of<DB: DrawingBackend>(
         name: &'static str,
         chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
         x: (f64, f64),

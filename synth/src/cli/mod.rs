@@ -2,6 +2,7 @@
 //! arguments, dispatches, and turns an [`Error`](crate::Error) into its message and exit code.
 
 pub mod formants;
+pub mod loops;
 pub mod posture;
 pub mod render;
 pub mod say;
