@@ -598,7 +598,7 @@ pub fn experiment(friction: f32, lib: &Library) -> Result<Experiment> {
 impl Experiment {
     /// The figure of each run with its file name: `<seq>.svg`, or `<seq>_friction.svg` for a
     /// run with friction.
-    pub fn figures(&self) -> Result<Vec<(String, String)>> {
+    pub fn figures(&self) -> Result<Vec<(String, Figure)>> {
         let speaker = Speaker::generic_male();
         self.runs
             .iter()
@@ -614,7 +614,7 @@ impl Experiment {
                 );
                 Ok((
                     format!("{}{suffix}.svg", r.sequence.name),
-                    figure(r, self.nodes, &speaker, &title)?.svg,
+                    figure(r, self.nodes, &speaker, &title)?,
                 ))
             })
             .collect()

@@ -98,8 +98,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     }
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
-        for (name, svg) in &figures {
-            output::write_atomic(&dir.join(name), svg.as_bytes())?;
+        for (name, fig) in &figures {
+            output::write_atomic(&dir.join(name), fig.svg.as_bytes())?;
         }
     }
     out.write_all(text.as_bytes())
