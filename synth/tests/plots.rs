@@ -162,12 +162,14 @@ fn lip_closure_s() -> (f64, f64) {
         .filter(|(_, a)| **a <= 0.0)
         .map(|(t, _)| f64::from(*t))
         .collect();
+    assert!(!closed.is_empty(), "the lips never close");
+    let (first, last) = (closed[0], closed[closed.len() - 1]);
     assert!(
-        closed.len() > 50,
-        "the lips close for {} frames",
-        closed.len()
+        last - first > 0.06,
+        "the lips close for {:.0} ms only",
+        1000.0 * (last - first)
     );
-    (closed[0], closed[closed.len() - 1])
+    (first, last)
 }
 
 #[test]
