@@ -363,9 +363,11 @@ mod tests {
         render(&mut s, &i, left + 1);
         assert_eq!(s.frames(), frames + 1);
         assert!((s.score_time_s() - s.frame_samples() as f64 / FS as f64).abs() < 1e-9);
+        // f0 is [close]'s contour (130 Hz falling to 110 Hz over 0.25 s) at the new clock.
+        let f0 = 130.0 - 20.0 * s.score_time_s() as f32 / 0.25;
         assert!(
-            (s.phonation().f0_hz - 130.0).abs() < 0.1,
-            "{}",
+            (s.phonation().f0_hz - f0).abs() < 0.01,
+            "{} Hz, the contour gives {f0} Hz",
             s.phonation().f0_hz
         );
         // The jaw command leaves [open]'s opening at the [close] gesture's constant rate (50 ms for the

@@ -14,16 +14,23 @@
 //! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape;
 //! - [`realtime`]: the synthesizer inside an audio callback, steered through lock-free queues
 //!   (the sound device behind the `audio` feature).
+//! - [`stft`]: the short-time Fourier transform behind the spectrograms;
+//! - [`loops`]: the loops experiment of the seed, [ɑkɑ] [iki] [uku] [ikɑ], measured;
+//! - [`plots`]: every plot of a render (midsagittal shapes, node trajectories, the area
+//!   function over time, waveform, spectrogram and formant track) as SVG files.
 
 pub mod area_csv;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod loops;
 pub mod midsagittal;
 pub mod output;
 pub mod phonemes;
+pub mod plots;
 pub mod realtime;
 pub mod score_file;
+pub mod stft;
 pub mod vowel;
 
 pub use error::{Error, Result};

@@ -37,6 +37,9 @@ enum Command {
     /// `resume`, `stop`, `quit`), spoken without stopping the stream (needs the `audio`
     /// feature).
     Live(cli::live::Args),
+    /// The loops experiment: tongue-body paths in [ɑkɑ], [iki], [uku], [ikɑ], their loops and
+    /// sliding along the palate, beside the published simulation's.
+    Loops(cli::loops::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
         Command::Score(args) => cli::score::run(args, &mut stdout),
         Command::Play(args) => cli::play::run(args),
         Command::Live(args) => cli::live::run(args),
+        Command::Loops(args) => cli::loops::run(args, &mut stdout),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,6 +3,7 @@
 
 pub mod formants;
 pub mod live;
+pub mod loops;
 pub mod play;
 pub mod posture;
 pub mod render;
