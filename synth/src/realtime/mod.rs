@@ -458,7 +458,12 @@ impl Renderer {
                     self.stats.paused.store(false, Relaxed);
                 }
             }
-            Command::Hush => self.fade_out(Fade::Hush),
+            Command::Hush => {
+                // What waits is dropped now; what is said fades out. Utterances sent after
+                // the hush, even during its fade, are said after it.
+                self.drop_queued();
+                self.fade_out(Fade::Hush);
+            }
             Command::Stop => self.fade_out(Fade::Stop),
         }
     }
@@ -486,7 +491,12 @@ impl Renderer {
                 self.paused = true;
                 self.stats.paused.store(true, Relaxed);
             }
-            Fade::Hush => self.drop_speech(),
+            Fade::Hush => {
+                self.end_sound();
+                if let Some(u) = self.queued.pop_front() {
+                    self.start(u);
+                }
+            }
             Fade::Stop => {
                 self.drop_speech();
                 self.stopped = true;
@@ -506,13 +516,22 @@ impl Renderer {
 
     /// Ends what is being said and everything queued; the renderer is idle after.
     fn drop_speech(&mut self) {
+        self.end_sound();
+        self.drop_queued();
+    }
+
+    /// Ends what is being said (or held), unfinished; the renderer is idle after.
+    fn end_sound(&mut self) {
         if let Sound::Speech { utterance, .. } = core::mem::replace(&mut self.sound, Sound::Idle) {
             self.end_utterance(utterance, false);
         }
+    }
+
+    /// Ends every queued utterance, unsaid.
+    fn drop_queued(&mut self) {
         while let Some(u) = self.queued.pop_front() {
             self.end_utterance(u, false);
         }
-        self.sound = Sound::Idle;
     }
 
     /// Counts `u` as ended and sends its score back to be freed on the control thread.
@@ -613,6 +632,11 @@ impl Renderer {
     fn next_utterance(&mut self) {
         if let Sound::Speech { utterance, .. } = core::mem::replace(&mut self.sound, Sound::Idle) {
             self.end_utterance(utterance, true);
+        }
+        // A hush fading an utterance that ended meanwhile has nothing left to silence; the
+        // next one (sent after the hush) is said.
+        if self.fading == Some(Fade::Hush) {
+            self.fading = None;
         }
         if let Some(u) = self.queued.pop_front() {
             self.start(u);
@@ -734,7 +758,8 @@ impl Controls {
         self.send(Command::Resume)
     }
 
-    /// Stops speaking (and drops what is queued); the stream goes on.
+    /// Stops speaking: what is queued is dropped and what is being said fades out; the stream
+    /// goes on, and what is sent after the hush (even before its fade ends) is said.
     pub fn hush(&mut self) -> Result<()> {
         self.send(Command::Hush)
     }

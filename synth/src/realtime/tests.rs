@@ -167,6 +167,30 @@ fn hush_drops_what_is_said_and_queued_and_the_stream_goes_on() {
 }
 
 #[test]
+fn an_utterance_sent_right_after_a_hush_is_said() {
+    let (mut c, mut r) = channel(&settings()).unwrap();
+    c.speak(score("aka")).unwrap();
+    c.speak(score("iki")).unwrap();
+    pull(&mut r, 5000);
+    // Both commands reach the same callback: the hush's fade has not begun when [a] arrives.
+    c.hush().unwrap();
+    c.speak(score("a")).unwrap();
+    let a = score("a");
+    let samples = engine::render(&*a, &settings(), false, &mut |_| {})
+        .unwrap()
+        .samples
+        .len();
+    let out = pull(&mut r, samples + 4000);
+    let s = c.stats();
+    assert_eq!(
+        (s.utterances_ended, s.utterances_completed),
+        (3, 1),
+        "{s:?}"
+    );
+    assert!(rms(&out[2000..samples]) > 1e-3);
+}
+
+#[test]
 fn a_held_posture_sounds_until_the_next_utterance_and_f0_follows_the_override() {
     let (mut c, mut r) = channel(&settings()).unwrap();
     c.hold("a").unwrap();
