@@ -30,6 +30,9 @@ pub enum Error {
     /// A command-line value is out of range or inconsistent.
     #[error("{0}")]
     Usage(String),
+    /// A result that does not meet its goals (a fitted or checked posture table).
+    #[error("{0}")]
+    Unmet(String),
     /// A failure that is not the user's input (a bug or an unexpected state).
     #[error("internal error: {0}")]
     Internal(String),
@@ -39,7 +42,7 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Internal(_) => 1,
+            Error::Internal(_) | Error::Unmet(_) => 1,
             Error::Io { .. } | Error::Parse { .. } | Error::Usage(_) => 2,
         }
     }

@@ -8,6 +8,7 @@
 //! - [`output`]: WAV and other output files, written atomically;
 //! - [`engine`]: gestural scores rendered through controller, plant and acoustics, with traces;
 //! - [`vowel`]: sustained vowels from an area function by the time-domain model;
+//! - [`fit`]: the posture library fitted to its goals on the plant (`tractus fit-postures`);
 //! - [`cli`]: the subcommands of `tractus`, one module each;
 //! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape.
 
@@ -15,6 +16,7 @@ pub mod area_csv;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod fit;
 pub mod midsagittal;
 pub mod output;
 pub mod vowel;

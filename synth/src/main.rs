@@ -17,6 +17,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Fit the articulatory postures to their goals on the plant and write the table the core
+    /// reads, or check the checked-in table against the goals.
+    FitPostures(cli::fit_postures::Args),
     /// Formants, bandwidths and antiresonances of an area function (frequency-domain reference).
     Formants(cli::formants::Args),
     /// Hold a posture of the biomechanical plant (λ shifts per muscle, jaw, lips, velum), let it
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let mut stdout = std::io::stdout().lock();
     let result = match &cli.command {
+        Command::FitPostures(args) => cli::fit_postures::run(args, &mut stdout),
         Command::Formants(args) => cli::formants::run(args, &mut stdout),
         Command::Posture(args) => cli::posture::run(args, &mut stdout),
         Command::Vowel(args) => cli::vowel::run(args),

@@ -1,6 +1,7 @@
 //! The subcommands of the `tractus` command line, one module each. `main.rs` only parses the
 //! arguments, dispatches, and turns an [`Error`](crate::Error) into its message and exit code.
 
+pub mod fit_postures;
 pub mod formants;
 pub mod posture;
 pub mod vowel;

@@ -1,0 +1,109 @@
+//! `tractus fit-postures [--out core/src/postures/table.rs] [--only NAME ...] [--check]
+//! [--jobs N]`: fit the articulatory postures of the library to their goals on the plant and
+//! write the table the core reads, or (`--check`) evaluate the checked-in table against the
+//! goals without fitting. The goals and the method are in [`crate::fit`].
+//!
+//! A report per posture goes to stdout as each is done: the channels it sets, its goal, what it
+//! achieves, and `goals met` or `MISSED: …`. Without `--check` the table is written (atomically)
+//! to `--out` with every posture of the library: those named by `--only` (all by default) refitted,
+//! the others kept as they are and re-evaluated. Exit codes: 0 when every evaluated posture meets
+//! its goals, 1 when one misses (the table is still written), 2 for bad arguments (an unknown
+//! posture name, with the valid names), in which case nothing is fitted or written.
+
+use crate::error::{Error, Result};
+use crate::fit::{self, FitSettings, Row};
+use crate::output;
+use clap::Args as ClapArgs;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `tractus fit-postures`.
+#[derive(Clone, Debug, ClapArgs)]
+pub struct Args {
+    /// Where to write the generated table.
+    #[arg(
+        long = "out",
+        value_name = "TABLE.rs",
+        default_value = "core/src/postures/table.rs",
+        conflicts_with = "check"
+    )]
+    pub out: PathBuf,
+    /// Fit only these postures (repeatable; the others are kept as checked in).
+    #[arg(long = "only", value_name = "NAME", num_args = 1..)]
+    pub only: Vec<String>,
+    /// Evaluate the checked-in table against the goals; fit and write nothing.
+    #[arg(long)]
+    pub check: bool,
+    /// Threads that evaluate the search's candidates (the result does not depend on it);
+    /// default: the available cores.
+    #[arg(long = "jobs", value_name = "N")]
+    pub jobs: Option<usize>,
+}
+
+/// The command line as the table's header records it: no date, no machine-specific path.
+pub fn command_line(args: &Args) -> String {
+    let mut s = format!("tractus fit-postures --out {}", args.out.display());
+    for n in &args.only {
+        s.push_str(&format!(" --only {n}"));
+    }
+    s
+}
+
+/// Runs `tractus fit-postures`, printing the report to `out`.
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
+    let specs = fit::specs()?;
+    fit::check_names(&specs, &args.only)?;
+    if args.jobs == Some(0) {
+        return Err(Error::Usage("--jobs 0: at least one thread".into()));
+    }
+    let mut print = |row: &Row| {
+        let _ = out.write_all(fit::report(row).as_bytes());
+        let _ = out.flush();
+    };
+    let start = std::time::Instant::now();
+    let rows = if args.check {
+        fit::check_table(&args.only, &mut print)?
+    } else {
+        let threads = args.jobs.unwrap_or_else(|| {
+            std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+        });
+        let settings = FitSettings {
+            threads,
+            ..FitSettings::default()
+        };
+        let rows = fit::fit_table(&args.only, &settings, &mut print)?;
+        let source = fit::table_source(&command_line(args), &rows);
+        output::write_atomic(&args.out, source.as_bytes())?;
+        rows
+    };
+    let missed: Vec<&str> = rows
+        .iter()
+        .filter(|r| !r.misses.is_empty())
+        .map(|r| r.spec.name)
+        .collect();
+    let verb = if args.check { "checked" } else { "fitted" };
+    let counted = if args.check || args.only.is_empty() {
+        rows.len()
+    } else {
+        args.only.len()
+    };
+    let _ = writeln!(
+        out,
+        "{verb} {counted} postures in {:.1} s{}",
+        start.elapsed().as_secs_f64(),
+        if args.check {
+            String::new()
+        } else {
+            format!("; wrote {}", args.out.display())
+        }
+    );
+    if missed.is_empty() {
+        let _ = writeln!(out, "every goal met");
+        Ok(())
+    } else {
+        Err(Error::Unmet(format!(
+            "goals missed by {}",
+            missed.join(" ")
+        )))
+    }
+}

@@ -1,0 +1,86 @@
+//! The posture fitter (`tractus_synth::fit`, `tractus fit-postures`): its checker refuses
+//! postures that miss their goals, the checked-in table is its output, and a fit is the same on
+//! every run.
+
+use std::sync::OnceLock;
+use tractus_core::postures::Posture;
+use tractus_synth::fit::{self, FitSettings, Row};
+
+fn checked() -> &'static [Row] {
+    static ROWS: OnceLock<Vec<Row>> = OnceLock::new();
+    ROWS.get_or_init(|| fit::check_table(&[], |_| {}).expect("the table evaluates"))
+}
+
+#[test]
+fn the_checker_refuses_postures_that_miss_their_goals() {
+    let specs = fit::specs().unwrap();
+    let table = fit::checked_in_table(&specs).unwrap();
+    let rig = fit::Rig::new().unwrap();
+    let spec = |n: &str| specs.iter().find(|s| s.name == n).unwrap();
+    let posture = |n: &str| *table.iter().find(|p| p.name == n).unwrap();
+    let eval = |p: Posture| fit::evaluate_row(&rig, spec(p.name), &p, &table).unwrap();
+    // /i/ with /ɑ/'s commands has /ɑ/'s formants.
+    let mut i_as_a = posture("ɑ");
+    i_as_a.name = "i";
+    let r = eval(i_as_a);
+    assert!(r.misses.iter().any(|m| m.contains("F1")), "{:?}", r.misses);
+    // A [k] at rest does not close.
+    let mut k = posture("k_back");
+    k.delta_lambda_mm = [Some(0.0), None, None, Some(0.0), None, None, None];
+    let r = eval(k);
+    assert!(
+        r.misses.iter().any(|m| m.contains("no closure")),
+        "{:?}",
+        r.misses
+    );
+    // Lips wide open are no [f]; lips pressed together are no [f] either.
+    let mut f = posture("f");
+    f.lip_aperture_mm = Some(10.0);
+    let r = eval(f);
+    assert!(
+        r.misses.iter().any(|m| m.contains("narrowest")),
+        "{:?}",
+        r.misses
+    );
+    f.lip_aperture_mm = Some(-5.0);
+    let r = eval(f);
+    assert!(
+        r.misses.iter().any(|m| m.contains("closed")),
+        "{:?}",
+        r.misses
+    );
+}
+
+#[test]
+fn the_table_is_the_generators_output() {
+    // The checked-in file's code (its comments aside) is what the generator writes for the
+    // postures it holds: the table is written by `tractus fit-postures`, not by hand.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../core/src/postures/table.rs");
+    let file = std::fs::read_to_string(path).unwrap();
+    let generated = fit::table_source("tractus fit-postures", checked());
+    let code = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.trim_start().starts_with("//"))
+            .map(|l| l.split(" //").next().unwrap_or("").trim_end().to_string())
+            .collect()
+    };
+    assert_eq!(code(&file), code(&generated));
+}
+
+#[test]
+fn a_fit_is_the_same_on_every_run_and_any_number_of_threads() {
+    let specs = fit::specs().unwrap();
+    let table = fit::checked_in_table(&specs).unwrap();
+    let rig = fit::Rig::new().unwrap();
+    let f = specs.iter().find(|s| s.name == "f").unwrap();
+    let small = |threads| FitSettings {
+        threads,
+        budget: 0.25,
+    };
+    let one = fit::fit_one(&rig, f, &table, &small(1)).unwrap();
+    let two = fit::fit_one(&rig, f, &table, &small(2)).unwrap();
+    assert!(one.evals > 50);
+    assert_eq!(one.posture, two.posture);
+    assert_eq!(one.eval, two.eval);
+    assert_eq!(one.cost.to_bits(), two.cost.to_bits());
+}
