@@ -9,7 +9,7 @@
 //!
 //! Every field is optional: a posture sets only what it needs. Vowels set the whole tract, the
 //! base that the other tiers modulate; a consonant sets only the muscles and articulators it
-//! recruits (the seed's [k] recruits only GGP and STY) and leaves the rest to the vowel
+//! recruits (the seed's \[k\] recruits only GGP and STY) and leaves the rest to the vowel
 //! underneath; a glottal posture sets only the phonation.
 //!
 //! Stops aim at virtual targets: their λ would put the tongue (or the lips) beyond the palate

@@ -8,6 +8,8 @@
 //! - [`output`]: WAV and other output files, written atomically;
 //! - [`engine`]: gestural scores rendered through controller, plant and acoustics, with traces;
 //! - [`vowel`]: sustained vowels from an area function by the time-domain model;
+//! - [`score_file`]: gestural score files in JSON and TOML, strictly validated, and back;
+//! - [`phonemes`]: the phoneme front end, text such as `aka` to a score with default timing;
 //! - [`fit`]: the posture library fitted to its goals on the plant (`tractus fit-postures`);
 //! - [`cli`]: the subcommands of `tractus`, one module each;
 //! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape.
@@ -19,6 +21,9 @@ pub mod error;
 pub mod fit;
 pub mod midsagittal;
 pub mod output;
+pub mod phonemes;
+pub mod score_file;
 pub mod vowel;
 
 pub use error::{Error, Result};
+pub use score_file::{HostScore, read_score};

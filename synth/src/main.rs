@@ -27,6 +27,12 @@ enum Command {
     Posture(cli::posture::Args),
     /// A sustained vowel from an area function, by the time-domain model, as a WAV file.
     Vowel(cli::vowel::Args),
+    /// Speech from phonemes (`aka`, `i k a`, `aʃa`): the front end's score, rendered.
+    Say(cli::say::Args),
+    /// Speech from a gestural score file (JSON or TOML).
+    Render(cli::render::Args),
+    /// The gestural score of a phoneme text (or a checked score file), as JSON or TOML.
+    Score(cli::score::Args),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +43,9 @@ fn main() -> ExitCode {
         Command::Formants(args) => cli::formants::run(args, &mut stdout),
         Command::Posture(args) => cli::posture::run(args, &mut stdout),
         Command::Vowel(args) => cli::vowel::run(args),
+        Command::Say(args) => cli::say::run(args),
+        Command::Render(args) => cli::render::run(args),
+        Command::Score(args) => cli::score::run(args, &mut stdout),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

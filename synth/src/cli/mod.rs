@@ -4,4 +4,7 @@
 pub mod fit_postures;
 pub mod formants;
 pub mod posture;
+pub mod render;
+pub mod say;
+pub mod score;
 pub mod vowel;
