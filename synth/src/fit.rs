@@ -38,13 +38,18 @@
 //!
 //! # Method
 //! Each posture's free channels are scaled to the unit box and searched by CMA-ES
-//! ([`cmaes`], Hansen 2016) with a seed fixed by the posture's name, so a fit is the same, bit
+//! ([`cmaes`], Hansen 2016): a scan of random points finds the basins, runs start from rest and
+//! from the three best scanned points that lie apart, and a narrow polish follows from the
+//! best run; every random number comes from seeds fixed by the posture's name, so a fit is the
+//! same, bit
 //! for bit, on every run, alone (`--only`) or with the others, on any number of threads. The
 //! objective is zero at the goal and grows smoothly away from it: for vowels
 //! `z1² + z2² + 0.25 z3²` plus penalties for a settling drift above 0.5 SD, a section below
-//! 0.25 cm² and a closure; for stops the closure's lateness beyond a preferred time (75 ms for
+//! 0.25 cm² and a closure (the drift and the section as limits: a step of 5 within 2 % of
+//! them); for stops the closure's lateness beyond a preferred time (75 ms for
 //! \[k\], 60 ms for \[t\], 40 ms for \[p\]: a margin beyond the wall), frames open again,
-//! closure elsewhere and penetration, and without closure the area left at the place; for
+//! closure elsewhere and penetration, and without closure the area left at the place (its
+//! median over the hold); for
 //! constrictions the log-area outside the range (narrowed by 10 % at each end) and a narrower
 //! section elsewhere. Every objective adds a small effort term (3e-3 per mm of |Δλ| and of lip
 //! protrusion and larynx height, 5e-3 per degree of jaw rotation, 1.5e-3 per mm of lip aperture
@@ -894,6 +899,9 @@ pub struct ContextClosure {
     pub behind_lips_cm: Option<f32>,
     /// Smallest area at the goal's place over the run, cm².
     pub narrowest_cm2: f32,
+    /// Median over the hold of the smallest area at the goal's place, cm² (what the objective
+    /// closes when there is no closure: robust to a frame's glitch).
+    pub hold_median_cm2: f32,
     /// Deepest penetration over the run, mm.
     pub penetration_mm: f32,
     /// Contact force at the end of the hold, N.
@@ -949,11 +957,21 @@ impl ContextClosure {
                 .unwrap_or(0);
             (c, places[k])
         });
-        let narrowest = run
+        let at_place = |o: &Obs| {
+            (0..o.sections)
+                .filter(|&k| at(k))
+                .map(|k| o.area_cm2[k])
+                .fold(f32::MAX, f32::min)
+        };
+        let narrowest = run.frames.iter().map(at_place).fold(f32::MAX, f32::min);
+        let mut hold: Vec<f32> = run
             .frames
             .iter()
-            .flat_map(|o| (0..o.sections).filter(|&k| at(k)).map(|k| o.area_cm2[k]))
-            .fold(f32::MAX, f32::min);
+            .filter(|o| o.t_s > TRANSITION_S)
+            .map(at_place)
+            .collect();
+        hold.sort_by(f32::total_cmp);
+        let hold_median = hold.get(hold.len() / 2).copied().unwrap_or(narrowest);
         ContextClosure {
             context,
             closure_s: first.map(|i| run.frames[i].t_s),
@@ -962,6 +980,7 @@ impl ContextClosure {
             place: centre.map(|c| c.1),
             behind_lips_cm: centre.map(|c| c.0),
             narrowest_cm2: narrowest,
+            hold_median_cm2: hold_median,
             penetration_mm: run
                 .frames
                 .iter()
@@ -994,8 +1013,16 @@ pub struct ConstrictionEval {
     pub fault: bool,
 }
 
-/// Factor by which the constriction objective's area range lies inside the goal's.
-const AREA_MARGIN: f64 = 1.1;
+/// Factor by which the constriction objective's area range lies inside the goal's at each end,
+/// so that the effort term does not settle the area on the range's edge.
+const LIMIT_MARGIN: f64 = 1.1;
+
+/// Factor by which a vowel's limits (smallest section, largest drift) lie inside the goal's in
+/// the objective.
+const VOWEL_LIMIT_MARGIN: f64 = 1.02;
+
+/// Cost of crossing a vowel's limit.
+const LIMIT_STEP: f64 = 5.0;
 
 /// Whether section `k` of frame `o` lies where `goal` wants its constriction.
 fn in_region(o: &Obs, k: usize, goal: &ConstrictionGoal, places: &[Place]) -> bool {
@@ -1029,7 +1056,7 @@ pub fn constriction_cost(o: &Obs, goal: &ConstrictionGoal, places: &[Place]) -> 
     // The objective aims inside the range by a margin, so that the effort term does not
     // settle the area on the range's edge.
     let [lo, hi] = goal.area_cm2.map(f64::from);
-    let (lo, hi) = (lo * AREA_MARGIN, hi / AREA_MARGIN);
+    let (lo, hi) = (lo * LIMIT_MARGIN, hi / LIMIT_MARGIN);
     let da = (lo / a).ln().max((a / hi).ln()).max(0.0) / log_unit;
     c += da * da;
     let b = f64::from(outside.max(0.005));
@@ -1120,15 +1147,23 @@ pub fn goal_cost(goal: &Goal, eval: &Eval) -> f64 {
             if e.fault {
                 return 100.0 * INFEASIBLE;
             }
-            let short = f64::from((MIN_VOWEL_AREA_CM2 - e.narrowest_cm2).max(0.0))
-                / f64::from(MIN_VOWEL_AREA_CM2);
-            let mut c = 50.0 * short * short;
+            // The smallest section and the drift are limits, not aims: crossing one (or coming
+            // within 2 % of it) costs a step of 5, more than any formant term of a posture
+            // that meets its goals, and then grows.
+            let floor = MIN_VOWEL_AREA_CM2 * VOWEL_LIMIT_MARGIN as f32;
+            let mut c = 0.0;
+            if e.narrowest_cm2 < floor {
+                let short = f64::from(floor - e.narrowest_cm2) / f64::from(floor);
+                c += LIMIT_STEP + 50.0 * short * short;
+            }
             match (e.z(g), e.drift_sd(g)) {
                 (Some(z), Some(d)) => {
                     c += z[0] * z[0] + z[1] * z[1] + 0.25 * z[2] * z[2];
                     for v in d {
-                        let x = (v - MAX_DRIFT_SD).max(0.0);
-                        c += 20.0 * x * x;
+                        let x = v - MAX_DRIFT_SD / VOWEL_LIMIT_MARGIN;
+                        if x > 0.0 {
+                            c += LIMIT_STEP + 20.0 * x * x;
+                        }
                     }
                 }
                 _ => c += INFEASIBLE,
@@ -1151,7 +1186,7 @@ pub fn goal_cost(goal: &Goal, eval: &Eval) -> f64 {
                     None => {
                         lateness(g, TRANSITION_S + CONSONANT_HOLD_S)
                             + 10.0
-                            + 40.0 * f64::from(e.narrowest_cm2)
+                            + 40.0 * f64::from(e.hold_median_cm2)
                     }
                     Some(t) => {
                         let [open, after] = e.reopened;
@@ -1556,41 +1591,76 @@ pub fn fit_one(rig: &Rig, spec: &Spec, table: &[Posture], s: &FitSettings) -> Re
     let problem = Problem::new(rig, spec, table)?;
     let base = template(spec);
     let vowel = spec.kind == PostureKind::Vowel;
-    let (wide, polish) = if vowel {
-        (900.0, 300.0)
+    // Evaluations of the scan, of each run from a start, and of the polish.
+    let (scan, wide, polish) = if vowel {
+        (300.0, 500.0, 300.0)
     } else {
-        (300.0, 100.0)
+        (60.0, 150.0, 100.0)
     };
     let budget = |n: f64| ((n * s.budget) as usize).max(8);
     let mut best: Option<Row> = None;
     let mut evals = 0;
     for (si, frees) in spec.channel_sets.iter().enumerate() {
         let objective = |x: &[f64]| problem.cost(&decode(&base, frees, x), false);
-        let settings = |run: usize, sigma0: f64, population: usize, max: usize| Settings {
+        let settings = |run: usize, sigma0: f64, max: usize| Settings {
             sigma0,
-            population,
             max_evals: max,
             seed: seed_of(spec.name, si, run),
             threads: s.threads,
             ..Settings::default()
         };
+        // A scan of points drawn with the posture's seed finds the basins; runs start from
+        // rest and from the three best scanned points that lie apart, and a narrow polish
+        // follows from the best run.
         let from_rest = encode(frees, |c| c.rest(rig.rest()));
-        let centre = vec![0.5; frees.len()];
-        let a = minimize(&objective, &from_rest, &settings(0, 0.3, 0, budget(wide)));
-        let default_population = 4 + (3.0 * (frees.len() as f64).ln()) as usize;
-        let b = minimize(
+        let mut draw = cmaes::Rng::new(seed_of(spec.name, si, 99));
+        let points: Vec<Vec<f64>> = (0..budget(scan))
+            .map(|_| frees.iter().map(|_| draw.uniform()).collect())
+            .collect();
+        let values = cmaes::evaluate_all(&objective, &points, s.threads);
+        evals += points.len();
+        let mut order: Vec<usize> = (0..points.len()).collect();
+        order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+        let mut starts = vec![from_rest.clone()];
+        for &i in &order {
+            let apart = starts[1..].iter().all(|q| {
+                let d2: f64 = q
+                    .iter()
+                    .zip(&points[i])
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                d2 > 0.09 * frees.len() as f64
+            });
+            if apart {
+                starts.push(points[i].clone());
+            }
+            if starts.len() == 4 {
+                break;
+            }
+        }
+        let mut runs: Vec<Outcome> = starts
+            .iter()
+            .enumerate()
+            .map(|(k, x0)| {
+                let sigma0 = if k == 0 { 0.3 } else { 0.15 };
+                minimize(&objective, x0, &settings(k, sigma0, budget(wide)))
+            })
+            .collect();
+        let start_x = runs
+            .iter()
+            .min_by(|p, q| p.value.total_cmp(&q.value))
+            .map_or(from_rest.clone(), |o| o.x.clone());
+        runs.push(minimize(
             &objective,
-            &centre,
-            &settings(1, 0.3, 2 * default_population, budget(wide)),
-        );
-        let start_x = if b.value < a.value { &b.x } else { &a.x };
-        let c = minimize(&objective, start_x, &settings(2, 0.05, 0, budget(polish)));
-        evals += a.evals + b.evals + c.evals;
-        let best_run = [a, b, c]
+            &start_x,
+            &settings(starts.len(), 0.05, budget(polish)),
+        ));
+        evals += runs.iter().map(|o| o.evals).sum::<usize>();
+        let best_run = runs
             .into_iter()
             .min_by(|p, q| p.value.total_cmp(&q.value))
             .unwrap_or(Outcome {
-                x: centre,
+                x: from_rest.clone(),
                 value: f64::INFINITY,
                 evals: 0,
                 generations: 0,
@@ -1828,7 +1898,13 @@ pub fn report(row: &Row) -> String {
         let _ = write!(t, "  MISSED: {}", row.misses.join("; "));
     }
     if row.evals > 0 {
-        let _ = write!(t, " ({} evaluations, {:.1} s)", row.evals, row.seconds);
+        let _ = write!(
+            t,
+            " (objective {:.3}; {} evaluations, {:.1} s)",
+            row.cost, row.evals, row.seconds
+        );
+    } else {
+        let _ = write!(t, " (objective {:.3})", row.cost);
     }
     t.push('\n');
     t

@@ -40,117 +40,117 @@ use crate::score::Tier;
 
 /// Vowels and consonants.
 pub const ARTICULATORY: [Posture; 20] = [
-    // i: F1 351 (z +0.31), F2 2211 (z -0.82), F3 3172 (z +0.85), drift 0.25–0.5 s F1 0.18 F2 0.04
-    // SD, narrowest 0.29 cm² 5.0 cm behind the lips; goals met.
+    // i: F1 349 (z +0.23), F2 2136 (z -1.37), F3 3024 (z +0.11), drift 0.25–0.5 s F1 0.25 F2 0.00
+    // SD, narrowest 0.27 cm² 3.4 cm behind the lips; MISSED: F2 z = -1.37 (|z| > 1).
     Posture {
         name: "i",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-5.20),  // GGP
+            Some(-5.07),  // GGP
             Some(0.00),   // GGA
             Some(0.00),   // HYO
             Some(-20.00), // STY
-            Some(-6.35),  // VER
-            Some(0.00),   // SL
+            Some(0.00),   // VER
+            Some(-1.52),  // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(-2.62),
+        jaw_rotation_deg: Some(-2.65),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(14.84),
-        lip_protrusion_mm: Some(11.83),
+        lip_aperture_mm: Some(15.74),
+        lip_protrusion_mm: Some(-4.11),
         larynx_height_mm: Some(10.00),
         velum_cm2: None,
         glottis: None,
     },
-    // e: F1 475 (z -0.03), F2 2069 (z -0.15), F3 2720 (z +0.18), drift 0.25–0.5 s F1 0.29 F2 0.12
-    // SD, narrowest 0.48 cm² 15.3 cm behind the lips; goals met.
+    // e: F1 478 (z +0.04), F2 2074 (z -0.12), F3 2682 (z -0.06), drift 0.25–0.5 s F1 0.24 F2 0.15
+    // SD, narrowest 0.48 cm² 15.6 cm behind the lips; goals met.
     Posture {
         name: "e",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-2.06),  // GGP
+            Some(-1.85),  // GGP
             Some(0.00),   // GGA
             Some(0.00),   // HYO
-            Some(-11.01), // STY
+            Some(-13.75), // STY
             Some(0.00),   // VER
             Some(0.00),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(1.29),
+        jaw_rotation_deg: Some(0.99),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(21.76),
-        lip_protrusion_mm: Some(-4.00),
+        lip_aperture_mm: Some(24.99),
+        lip_protrusion_mm: Some(-2.06),
         larynx_height_mm: Some(10.00),
         velum_cm2: None,
         glottis: None,
     },
-    // ɛ: F1 584 (z -0.10), F2 1792 (z -0.09), F3 2570 (z -0.25), drift 0.25–0.5 s F1 0.03 F2 0.02
-    // SD, narrowest 0.47 cm² 15.2 cm behind the lips; goals met.
+    // ɛ: F1 587 (z -0.03), F2 1804 (z +0.01), F3 2600 (z -0.03), drift 0.25–0.5 s F1 0.03 F2 0.00
+    // SD, narrowest 0.46 cm² 15.1 cm behind the lips; goals met.
     Posture {
         name: "ɛ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),  // GGP
-            Some(-4.53), // GGA
-            Some(-6.85), // HYO
-            Some(0.00),  // STY
-            Some(0.00),  // VER
-            Some(-1.20), // SL
-            Some(0.00),  // IL
-        ],
-        jaw_rotation_deg: Some(3.66),
-        jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(25.00),
-        lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(6.33),
-        velum_cm2: None,
-        glottis: None,
-    },
-    // æ: F1 589 (z -0.05), F2 1935 (z +0.04), F3 2604 (z +0.07), drift 0.25–0.5 s F1 0.09 F2 0.07
-    // SD, narrowest 0.48 cm² 15.0 cm behind the lips; goals met.
-    Posture {
-        name: "æ",
-        kind: PostureKind::Vowel,
-        delta_lambda_mm: [
-            Some(-3.67), // GGP
-            Some(-1.66), // GGA
-            Some(-6.22), // HYO
-            Some(0.00),  // STY
-            Some(0.00),  // VER
-            Some(0.00),  // SL
-            Some(0.00),  // IL
-        ],
-        jaw_rotation_deg: Some(8.80),
-        jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(24.42),
-        lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(10.00),
-        velum_cm2: None,
-        glottis: None,
-    },
-    // a: F1 744 (z -0.20), F2 1319 (z +0.09), F3 2344 (z -1.28), drift 0.25–0.5 s F1 0.05 F2 0.22
-    // SD, narrowest 0.49 cm² 15.7 cm behind the lips; goals met.
-    Posture {
-        name: "a",
-        kind: PostureKind::Vowel,
-        delta_lambda_mm: [
-            Some(0.00),   // GGP
-            Some(-20.00), // GGA
+            Some(-11.38), // GGP
+            Some(-5.69),  // GGA
             Some(0.00),   // HYO
             Some(0.00),   // STY
             Some(0.00),   // VER
             Some(0.00),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(5.20),
+        jaw_rotation_deg: Some(6.75),
         jaw_translation_mm: Some(0.00),
         lip_aperture_mm: Some(25.00),
         lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(-6.09),
+        larynx_height_mm: Some(3.83),
         velum_cm2: None,
         glottis: None,
     },
-    // ɑ: F1 745 (z -0.19), F2 1317 (z +0.07), F3 2344 (z -1.28), drift 0.25–0.5 s F1 0.06 F2 0.20
+    // æ: F1 588 (z -0.08), F2 1934 (z +0.03), F3 2598 (z +0.02), drift 0.25–0.5 s F1 0.10 F2 0.06
+    // SD, narrowest 0.48 cm² 15.0 cm behind the lips; goals met.
+    Posture {
+        name: "æ",
+        kind: PostureKind::Vowel,
+        delta_lambda_mm: [
+            Some(-4.78), // GGP
+            Some(0.00),  // GGA
+            Some(-2.53), // HYO
+            Some(0.00),  // STY
+            Some(0.00),  // VER
+            Some(0.00),  // SL
+            Some(0.00),  // IL
+        ],
+        jaw_rotation_deg: Some(9.74),
+        jaw_translation_mm: Some(0.00),
+        lip_aperture_mm: Some(24.84),
+        lip_protrusion_mm: Some(-3.83),
+        larynx_height_mm: Some(10.00),
+        velum_cm2: None,
+        glottis: None,
+    },
+    // a: F1 742 (z -0.23), F2 1334 (z +0.22), F3 2331 (z -1.37), drift 0.25–0.5 s F1 0.02 F2 0.27
+    // SD, narrowest 0.50 cm² 15.7 cm behind the lips; goals met.
+    Posture {
+        name: "a",
+        kind: PostureKind::Vowel,
+        delta_lambda_mm: [
+            Some(0.00),   // GGP
+            Some(-20.00), // GGA
+            Some(-12.38), // HYO
+            Some(0.00),   // STY
+            Some(0.00),   // VER
+            Some(0.00),   // SL
+            Some(-8.19),  // IL
+        ],
+        jaw_rotation_deg: Some(4.81),
+        jaw_translation_mm: Some(0.00),
+        lip_aperture_mm: Some(25.00),
+        lip_protrusion_mm: Some(-5.00),
+        larynx_height_mm: Some(-4.57),
+        velum_cm2: None,
+        glottis: None,
+    },
+    // ɑ: F1 750 (z -0.10), F2 1345 (z +0.33), F3 2334 (z -1.35), drift 0.25–0.5 s F1 0.09 F2 0.02
     // SD, narrowest 0.50 cm² 15.6 cm behind the lips; goals met.
     Posture {
         name: "ɑ",
@@ -158,82 +158,82 @@ pub const ARTICULATORY: [Posture; 20] = [
         delta_lambda_mm: [
             Some(0.00),   // GGP
             Some(-20.00), // GGA
-            Some(-14.13), // HYO
+            Some(-16.40), // HYO
             Some(0.00),   // STY
-            Some(-8.77),  // VER
+            Some(0.00),   // VER
             Some(0.00),   // SL
-            Some(-0.43),  // IL
+            Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(4.89),
+        jaw_rotation_deg: Some(4.82),
         jaw_translation_mm: Some(0.00),
         lip_aperture_mm: Some(25.00),
         lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(-5.17),
+        larynx_height_mm: Some(-4.48),
         velum_cm2: None,
         glottis: None,
     },
-    // ɔ: F1 648 (z -0.25), F2 1029 (z +0.08), F3 2032 (z -2.73), drift 0.25–0.5 s F1 0.27 F2 0.48
-    // SD, narrowest 0.30 cm² 12.3 cm behind the lips; goals met.
+    // ɔ: F1 656 (z +0.01), F2 1035 (z +0.18), F3 2058 (z -2.58), drift 0.25–0.5 s F1 0.27 F2 0.46
+    // SD, narrowest 0.28 cm² 12.1 cm behind the lips; goals met.
     Posture {
         name: "ɔ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-4.01),  // GGP
-            Some(-13.16), // GGA
-            Some(-4.86),  // HYO
-            Some(-14.37), // STY
-            Some(0.00),   // VER
+            Some(-2.02),  // GGP
+            Some(-15.90), // GGA
+            Some(-8.16),  // HYO
+            Some(-14.01), // STY
+            Some(-7.56),  // VER
             Some(0.00),   // SL
-            Some(-6.31),  // IL
+            Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(11.45),
+        jaw_rotation_deg: Some(10.07),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(15.40),
-        lip_protrusion_mm: Some(-0.65),
-        larynx_height_mm: Some(-2.57),
+        lip_aperture_mm: Some(15.15),
+        lip_protrusion_mm: Some(-2.08),
+        larynx_height_mm: Some(-4.32),
         velum_cm2: None,
         glottis: None,
     },
-    // o: F1 491 (z -0.16), F2 977 (z +0.68), F3 2197 (z -1.82), drift 0.25–0.5 s F1 0.02 F2 0.23
-    // SD, narrowest 0.47 cm² 16.8 cm behind the lips; goals met.
+    // o: F1 490 (z -0.17), F2 973 (z +0.64), F3 2171 (z -2.01), drift 0.25–0.5 s F1 0.06 F2 0.20
+    // SD, narrowest 0.47 cm² 15.6 cm behind the lips; goals met.
     Posture {
         name: "o",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
             Some(0.00),   // GGP
-            Some(-19.66), // GGA
-            Some(0.00),   // HYO
-            Some(-7.32),  // STY
-            Some(0.00),   // VER
+            Some(-5.65),  // GGA
+            Some(-1.91),  // HYO
+            Some(-19.86), // STY
+            Some(-7.86),  // VER
             Some(0.00),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(10.66),
+        jaw_rotation_deg: Some(12.00),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(8.69),
-        lip_protrusion_mm: Some(13.57),
-        larynx_height_mm: Some(5.59),
+        lip_aperture_mm: Some(5.72),
+        lip_protrusion_mm: Some(-0.73),
+        larynx_height_mm: Some(7.30),
         velum_cm2: None,
         glottis: None,
     },
-    // u: F1 380 (z -0.00), F2 992 (z -0.00), F3 2340 (z -0.12), drift 0.25–0.5 s F1 0.04 F2 0.26
-    // SD, narrowest 0.48 cm² 17.0 cm behind the lips; goals met.
+    // u: F1 383 (z +0.09), F2 1009 (z +0.15), F3 2341 (z -0.11), drift 0.25–0.5 s F1 0.02 F2 0.29
+    // SD, narrowest 0.48 cm² 16.8 cm behind the lips; goals met.
     Posture {
         name: "u",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
             Some(0.00),  // GGP
-            Some(-7.74), // GGA
+            Some(-8.05), // GGA
             Some(0.00),  // HYO
             Some(0.00),  // STY
             Some(0.00),  // VER
             Some(0.00),  // SL
             Some(0.00),  // IL
         ],
-        jaw_rotation_deg: Some(9.03),
+        jaw_rotation_deg: Some(8.14),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(4.52),
-        lip_protrusion_mm: Some(15.00),
+        lip_aperture_mm: Some(4.35),
+        lip_protrusion_mm: Some(12.65),
         larynx_height_mm: Some(10.00),
         velum_cm2: None,
         glottis: None,
@@ -260,74 +260,74 @@ pub const ARTICULATORY: [Posture; 20] = [
         velum_cm2: None,
         glottis: None,
     },
-    // ʌ: F1 620 (z -0.05), F2 1188 (z +0.08), F3 2369 (z -1.26), drift 0.25–0.5 s F1 0.40 F2 0.26
-    // SD, narrowest 0.48 cm² 15.0 cm behind the lips; goals met.
+    // ʌ: F1 620 (z -0.04), F2 1191 (z +0.11), F3 2315 (z -1.63), drift 0.25–0.5 s F1 0.44 F2 0.40
+    // SD, narrowest 0.48 cm² 16.3 cm behind the lips; goals met.
     Posture {
         name: "ʌ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
             Some(0.00),   // GGP
-            Some(-20.00), // GGA
-            Some(-4.24),  // HYO
-            Some(-17.86), // STY
+            Some(-12.31), // GGA
+            Some(0.00),   // HYO
+            Some(-15.80), // STY
             Some(0.00),   // VER
-            Some(-6.53),  // SL
+            Some(-15.22), // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(10.11),
+        jaw_rotation_deg: Some(11.88),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(9.49),
-        lip_protrusion_mm: Some(-3.62),
+        lip_aperture_mm: Some(14.52),
+        lip_protrusion_mm: Some(9.93),
         larynx_height_mm: Some(10.00),
         velum_cm2: None,
         glottis: None,
     },
-    // ə: F1 500 (z -0.01), F2 1500 (z +0.00), F3 2466 (z -0.24), drift 0.25–0.5 s F1 0.13 F2 0.00
+    // ə: F1 501 (z +0.02), F2 1501 (z +0.02), F3 2463 (z -0.26), drift 0.25–0.5 s F1 0.22 F2 0.03
     // SD, narrowest 0.46 cm² 15.7 cm behind the lips; goals met.
     Posture {
         name: "ə",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
             Some(0.00),   // GGP
-            Some(-14.46), // GGA
-            Some(0.00),   // HYO
+            Some(-15.02), // GGA
+            Some(-6.31),  // HYO
             Some(0.00),   // STY
-            Some(0.00),   // VER
+            Some(-9.63),  // VER
             Some(0.00),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(-1.97),
+        jaw_rotation_deg: Some(-3.00),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(9.11),
-        lip_protrusion_mm: Some(0.00),
-        larynx_height_mm: Some(3.38),
+        lip_aperture_mm: Some(9.09),
+        lip_protrusion_mm: Some(-0.83),
+        larynx_height_mm: Some(0.59),
         velum_cm2: None,
         glottis: None,
     },
-    // k_front: from i: closed at 76 ms at the hard palate 5.3 cm behind the lips, held, penetration
-    // 0.40 mm, force 15.30 N; goals met.
+    // k_front: from i: closed at 76 ms at the hard palate 4.0 cm behind the lips, held, penetration
+    // 0.00 mm, force 18.46 N; goals met.
     Posture {
         name: "k_front",
         kind: PostureKind::Consonant(Tier::TongueBody),
         delta_lambda_mm: [
-            Some(-15.72), // GGP
+            Some(-19.36), // GGP
             None,         // GGA
             None,         // HYO
-            Some(-5.19),  // STY
+            Some(-17.10), // STY
             None,         // VER
             None,         // SL
             None,         // IL
         ],
         ..Posture::EMPTY
     },
-    // k_back: from a: open (narrowest 2.802 cm²); from u: open (narrowest 1.283 cm²); MISSED: from
-    // a: no closure at the velum (narrowest there 2.802 cm²); from u: no closure at the velum
-    // (narrowest there 1.283 cm²).
+    // k_back: from a: open (narrowest 3.348 cm²); from u: open (narrowest 1.257 cm²); MISSED: from
+    // a: no closure at the velum (narrowest there 3.348 cm²); from u: no closure at the velum
+    // (narrowest there 1.257 cm²).
     Posture {
         name: "k_back",
         kind: PostureKind::Consonant(Tier::TongueBody),
         delta_lambda_mm: [
-            Some(-14.73), // GGP
+            Some(-3.92),  // GGP
             None,         // GGA
             None,         // HYO
             Some(-20.00), // STY
@@ -337,32 +337,32 @@ pub const ARTICULATORY: [Posture; 20] = [
         ],
         ..Posture::EMPTY
     },
-    // t: from a: closed at 208 ms at the alveolar 2.0 cm behind the lips, held, penetration 0.10
-    // mm, force 21.63 N; MISSED: from a: closes at 208 ms > 75 ms.
+    // t: from a: closed at 206 ms at the alveolar 2.0 cm behind the lips, held, penetration 0.14
+    // mm, force 20.44 N; MISSED: from a: closes at 206 ms > 75 ms.
     Posture {
         name: "t",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
             Some(-20.00), // GGP
-            Some(-19.44), // GGA
+            Some(-19.07), // GGA
             None,         // HYO
             None,         // STY
             None,         // VER
             Some(-20.00), // SL
-            Some(-19.28), // IL
+            Some(-7.14),  // IL
         ],
         jaw_rotation_deg: Some(-3.00),
         ..Posture::EMPTY
     },
-    // s: from a: narrowest 0.149–0.417 cm², 2.76–2.78 cm behind the lips, at the hard palate, open;
-    // MISSED: from a: narrowest 0.149–0.417 cm², not within 0.05–0.15 cm²; from a: 2.76–2.78 cm
-    // behind the lips, not within 1.5–2.5 cm.
+    // s: from a: narrowest 0.165–0.444 cm², 2.01–2.78 cm behind the lips, at the alveolar or hard
+    // palate, open; MISSED: from a: narrowest 0.165–0.444 cm², not within 0.05–0.15 cm²; from a:
+    // 2.01–2.78 cm behind the lips, not within 1.5–2.5 cm.
     Posture {
         name: "s",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
             Some(-20.00), // GGP
-            Some(-7.12),  // GGA
+            Some(-13.42), // GGA
             None,         // HYO
             None,         // STY
             None,         // VER
@@ -372,33 +372,14 @@ pub const ARTICULATORY: [Posture; 20] = [
         jaw_rotation_deg: Some(-3.00),
         ..Posture::EMPTY
     },
-    // sh: from a: narrowest 0.092–0.342 cm², 3.53–3.54 cm behind the lips, at the hard palate,
-    // open; MISSED: from a: narrowest 0.092–0.342 cm², not within 0.1–0.3 cm².
+    // sh: from a: narrowest 0.095–0.349 cm², 3.53–3.53 cm behind the lips, at the hard palate,
+    // open; MISSED: from a: narrowest 0.095–0.349 cm², not within 0.1–0.3 cm².
     Posture {
         name: "sh",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
             Some(-20.00), // GGP
-            Some(-2.10),  // GGA
-            None,         // HYO
-            None,         // STY
-            None,         // VER
-            Some(-20.00), // SL
-            Some(-4.05),  // IL
-        ],
-        jaw_rotation_deg: Some(-3.00),
-        lip_protrusion_mm: Some(3.00),
-        ..Posture::EMPTY
-    },
-    // l: from a: narrowest 0.166–0.421 cm², 2.01–2.78 cm behind the lips, at the hard palate or
-    // alveolar, open; MISSED: from a: narrowest 0.166–0.421 cm², not within 0.2–0.4 cm²; from a: at
-    // the hard palate or alveolar, not the alveolar.
-    Posture {
-        name: "l",
-        kind: PostureKind::Consonant(Tier::TongueTip),
-        delta_lambda_mm: [
-            Some(-20.00), // GGP
-            Some(-8.79),  // GGA
+            Some(0.00),   // GGA
             None,         // HYO
             None,         // STY
             None,         // VER
@@ -406,10 +387,29 @@ pub const ARTICULATORY: [Posture; 20] = [
             Some(0.00),   // IL
         ],
         jaw_rotation_deg: Some(-3.00),
+        lip_protrusion_mm: Some(3.00),
+        ..Posture::EMPTY
+    },
+    // l: from a: narrowest 0.183–0.469 cm², 2.01–2.78 cm behind the lips, at the alveolar or hard
+    // palate, open; MISSED: from a: narrowest 0.183–0.469 cm², not within 0.2–0.4 cm²; from a: at
+    // the alveolar or hard palate, not the alveolar.
+    Posture {
+        name: "l",
+        kind: PostureKind::Consonant(Tier::TongueTip),
+        delta_lambda_mm: [
+            Some(-20.00), // GGP
+            Some(-13.39), // GGA
+            None,         // HYO
+            None,         // STY
+            None,         // VER
+            Some(-20.00), // SL
+            Some(-0.43),  // IL
+        ],
+        jaw_rotation_deg: Some(-3.00),
         ..Posture::EMPTY
     },
     // p: from a: closed at 84 ms at the lips 0.5 cm behind the lips, held, penetration 0.00 mm,
-    // force 7.23 N; MISSED: from a: closes at 84 ms > 50 ms.
+    // force 5.65 N; MISSED: from a: closes at 84 ms > 50 ms.
     Posture {
         name: "p",
         kind: PostureKind::Consonant(Tier::Lips),

@@ -109,7 +109,7 @@ pub struct Outcome {
 const BOX_PENALTY: f64 = 10.0;
 
 /// Evaluates `f` at every point, on up to `threads` threads, values in point order.
-fn evaluate_all<F>(f: &F, points: &[Vec<f64>], threads: usize) -> Vec<f64>
+pub fn evaluate_all<F>(f: &F, points: &[Vec<f64>], threads: usize) -> Vec<f64>
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
