@@ -23,7 +23,7 @@
 //! Units: output in Pa; inside, cgs as in [`tube`].
 
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
-use crate::glottis::{FlowConstants, GlottisParams, GlottisState, vibration_factor};
+use crate::glottis::{FlowConstants, GlottisParams, GlottisState, PulseShape, vibration_factor};
 use crate::nasal::{NasalTract, PORT_LENGTH_CM};
 use crate::noise::{Shaper, SourceParams, WhiteNoise, source_amplitude};
 use crate::radiation::{LoadCoefficients, LoadConstants, far_field_gain};
@@ -91,7 +91,10 @@ pub struct VoiceParams {
     pub lung_resistance: f32,
     /// Distance at which the radiated pressure is given, cm. Default 100.
     pub listening_distance_cm: f32,
-    /// Samples over which a new target is approached (the control frame). Default 0 = about 1 ms.
+    /// Samples over which a new target is approached (the control frame). Default 0 = about 2 ms
+    /// (`round(fs / 500)`): fast enough for the quickest articulatory events (a release opens over
+    /// several milliseconds), slow enough that measuring the tract and resampling it each frame
+    /// stays a small part of the cost.
     pub control_frame_samples: usize,
     /// Seed of the noise generators.
     pub seed: u32,
@@ -355,9 +358,7 @@ pub struct Voice {
     nasal_awake: bool,
     lip_gain: f32,
     vibration_area: f32,
-    pulse_peak: f32,
-    pulse_rise: f32,
-    pulse_fall: f32,
+    pulse: PulseShape,
     amp_aspiration: f32,
     amp_frication: f32,
     bernoulli_velocity: f32,
@@ -366,6 +367,27 @@ pub struct Voice {
     nostril_flow_sum: f32,
     lip_flow: f32,
     nostril_flow: f32,
+}
+
+/// Holds a node's `Δt/C` to the leapfrog's bound `c·b ≤ 1.98` (see
+/// [`Voice::enforce_courant`]), `b` the gains of the junctions that meet at it.
+#[inline]
+fn hold_node(c: &mut f32, b: f32) {
+    const LIMIT: f32 = 1.98;
+    // `b.max(1e-12)` written out (the same for every `b`, a NaN included): on a Cortex-M4F
+    // `f32::max` is a library call, and the select vectorises.
+    let max_c = LIMIT / if b > 1e-12 { b } else { 1e-12 };
+    if *c > max_c {
+        *c = max_c;
+    }
+}
+
+/// [`hold_node`] for nodes `c[k]` between junctions `beta[k]` and `beta[k + 1]`.
+#[inline]
+fn hold_to_courant(c: &mut [f32], beta: &[f32]) {
+    for ((c, &up), &down) in c.iter_mut().zip(beta).zip(&beta[1..]) {
+        hold_node(c, up + down);
+    }
 }
 
 fn check(ok: bool, name: &'static str) -> Result<(), VoiceError> {
@@ -485,7 +507,7 @@ impl VoiceParams {
         let refresh_every = libm::round(fs / REFRESH_RATE_HZ).max(1.0) as usize;
         let wall_every = libm::round(fs / WALL_RATE_HZ).max(1.0) as usize;
         let ramp_samples = if self.control_frame_samples == 0 {
-            libm::round(fs / 1000.0).max(1.0) as usize
+            libm::round(fs / 500.0).max(1.0) as usize
         } else {
             self.control_frame_samples.max(1)
         };
@@ -600,9 +622,7 @@ impl Voice {
             nasal_awake: true,
             lip_gain: 0.0,
             vibration_area: 0.0,
-            pulse_peak: 0.5,
-            pulse_rise: 2.0,
-            pulse_fall: 2.0,
+            pulse: PulseShape::new(0.6, 0.6, 0.0),
             amp_aspiration: 0.0,
             amp_frication: 0.0,
             bernoulli_velocity: 0.0,
@@ -759,6 +779,9 @@ impl Voice {
             ..Phonation::default()
         };
         self.set_target(&AreaFunction::neutral(), &silent);
+        // The neutral tube is only the state to start from: the first target given is taken
+        // at once, as it would be from construction.
+        self.fresh = true;
     }
 
     /// Why the voice last went silent, if it did. Cleared by [`Voice::reset`].
@@ -968,7 +991,7 @@ impl Voice {
             }
             // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
             // the DC flow is added back before it acts.
-            self.net.dc_compensation = (sc.loss - 1.0) * udc;
+            self.net.set_dc_compensation((sc.loss - 1.0) * udc);
         }
         self.glottis_adjoining = self.d.trachea_half_inertance + 1.0 / self.oral_y.cur[0];
         let lip = self.d.load.coefficients(self.lip_area.cur, sc.dt);
@@ -1031,9 +1054,7 @@ impl Voice {
         let vibration = self.voicing.cur * vibration_factor(gp, self.glottis.mean_drop_dyn_cm2);
         self.vibration_area = vibration * gp.max_vibration_area_cm2;
         let oq = self.oq.cur;
-        self.pulse_peak = oq * gp.opening_fraction;
-        self.pulse_rise = 1.0 / self.pulse_peak;
-        self.pulse_fall = 1.0 / (oq - self.pulse_peak);
+        self.pulse = PulseShape::new(oq, gp.opening_fraction, gp.return_phase_s * self.f0.cur);
 
         // Turbulence source strengths from the current flows (none at an imposed flow: there is
         // no jet to speak of). No jet is faster than the lung pressure can drive.
@@ -1067,25 +1088,31 @@ impl Voice {
     /// two very different ones may not, for a few steps, and is then held to it by letting the
     /// node's compliance be at least what the bound needs.
     fn enforce_courant(&mut self) {
-        const LIMIT: f32 = 1.98;
         let o = ORAL_START;
         let n = self.d.layout.oral;
         let ns = self.d.layout.nasal_start();
         let pn = o + self.port_node;
         let glottis = self.d.sc.dt_tube / self.glottis_adjoining;
         let port = self.net.beta[ns];
-        for k in o..o + n {
-            let mut b = self.net.beta[k] + self.net.beta[k + 1];
+        let net = &mut self.net;
+        // The nodes between the first one and the port's, and after the port's: a junction on
+        // either side and nothing else (a loop without branches, which vectorises).
+        hold_to_courant(&mut net.c[o + 1..pn.max(o + 1)], &net.beta[o + 1..]);
+        hold_to_courant(&mut net.c[pn + 1..o + n], &net.beta[pn + 1..]);
+        // The first node, whose upstream side is the glottis, and the port's node.
+        let special = |net: &mut Network, k: usize| {
+            let mut b = net.beta[k] + net.beta[k + 1];
             if k == o {
-                b += glottis - self.net.beta[k];
+                b += glottis - net.beta[k];
             }
             if k == pn {
                 b += port;
             }
-            let max_c = LIMIT / b.max(1e-12);
-            if self.net.c[k] > max_c {
-                self.net.c[k] = max_c;
-            }
+            hold_node(&mut net.c[k], b);
+        };
+        special(net, o);
+        if pn != o {
+            special(net, pn);
         }
     }
 
@@ -1177,15 +1204,7 @@ impl Voice {
             phase -= 1.0;
         }
         self.glottis.phase = phase;
-        let shape = if phase >= self.oq.cur {
-            0.0
-        } else if phase < self.pulse_peak {
-            let x = phase * self.pulse_rise;
-            x * x * (3.0 - 2.0 * x)
-        } else {
-            let x = (phase - self.pulse_peak) * self.pulse_fall;
-            1.0 - x * x
-        };
+        let shape = self.pulse.at(phase);
         let a_g = self.abduction.cur + self.vibration_area * shape;
         self.glottal_area = a_g;
 
