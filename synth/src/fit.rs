@@ -68,12 +68,14 @@
 
 pub mod cmaes;
 
+use crate::engine::EngineSettings;
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
 use tractus_acoustics::transfer::{Config, Search, TransferFunction};
 use tractus_core::area::{AreaFunction, MAX_SECTIONS};
+use tractus_core::articulators::ArticulatorParams;
 use tractus_core::postures::{LIBRARY, Posture, PostureKind};
-use tractus_core::{MotorCommand, Muscle, Plant, PlantParams, Speaker, Tier};
+use tractus_core::{MotorCommand, Muscle, Plant, Speaker, Tier};
 
 use cmaes::{Outcome, Settings, minimize};
 
@@ -138,6 +140,8 @@ pub enum Channel {
     Lambda(Muscle),
     /// Jaw rotation, degrees.
     Jaw,
+    /// Forward translation of the condyle, mm.
+    JawTranslation,
     /// Lip aperture, mm.
     LipAperture,
     /// Lip protrusion, mm.
@@ -152,6 +156,7 @@ impl Channel {
         match self {
             Channel::Lambda(m) => m.name(),
             Channel::Jaw => "jaw",
+            Channel::JawTranslation => "jaw translation",
             Channel::LipAperture => "lip aperture",
             Channel::LipProtrusion => "lip protrusion",
             Channel::Larynx => "larynx",
@@ -170,6 +175,7 @@ impl Channel {
         match self {
             Channel::Lambda(m) => p.delta_lambda_mm[m.index()],
             Channel::Jaw => p.jaw_rotation_deg,
+            Channel::JawTranslation => p.jaw_translation_mm,
             Channel::LipAperture => p.lip_aperture_mm,
             Channel::LipProtrusion => p.lip_protrusion_mm,
             Channel::Larynx => p.larynx_height_mm,
@@ -180,6 +186,7 @@ impl Channel {
         match self {
             Channel::Lambda(m) => p.delta_lambda_mm[m.index()] = Some(v),
             Channel::Jaw => p.jaw_rotation_deg = Some(v),
+            Channel::JawTranslation => p.jaw_translation_mm = Some(v),
             Channel::LipAperture => p.lip_aperture_mm = Some(v),
             Channel::LipProtrusion => p.lip_protrusion_mm = Some(v),
             Channel::Larynx => p.larynx_height_mm = Some(v),
@@ -189,7 +196,10 @@ impl Channel {
     /// Effort per unit of |value − rest| (see the module doc).
     fn effort_weight(self) -> f64 {
         match self {
-            Channel::Lambda(_) | Channel::LipProtrusion | Channel::Larynx => 3e-3,
+            Channel::Lambda(_)
+            | Channel::JawTranslation
+            | Channel::LipProtrusion
+            | Channel::Larynx => 3e-3,
             Channel::Jaw => 5e-3,
             Channel::LipAperture => 1.5e-3,
         }
@@ -199,6 +209,7 @@ impl Channel {
         match self {
             Channel::Lambda(m) => rest.delta_lambda_mm[m.index()],
             Channel::Jaw => rest.jaw_rotation_deg,
+            Channel::JawTranslation => rest.jaw_translation_mm,
             Channel::LipAperture => rest.lip_aperture_mm,
             Channel::LipProtrusion => rest.lip_protrusion_mm,
             Channel::Larynx => rest.larynx_height_mm,
@@ -280,15 +291,21 @@ pub struct Spec {
     pub goal: Goal,
     /// Candidate channel sets, simplest first.
     pub channel_sets: Vec<Vec<Free>>,
+    /// A known command that meets the goal from rest on the plant (found with `tractus
+    /// posture`), searched from as well: the channels of a set it names start at its values,
+    /// the others at rest. Empty when there is none.
+    pub hint: Vec<(Channel, f32)>,
 }
 
-/// A muscle's λ shift from its full activation to rest: a positive shift is no activation,
-/// only a later stretch reflex, and is not searched.
+/// A muscle's λ shift over the plant's whole command range: negative recruits the muscle, positive
+/// relaxes it further (its threshold above its length, so that being stretched by the others
+/// does not recruit it: a reciprocal command).
 fn lam(m: Muscle) -> Free {
+    let r = m.lambda_range_mm();
     Free {
         channel: Channel::Lambda(m),
-        lo: -m.lambda_range_mm(),
-        hi: 0.0,
+        lo: -r,
+        hi: r,
     }
 }
 
@@ -349,18 +366,38 @@ pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
     )))
 }
 
-/// The vowel channels: every muscle over its whole range, jaw, lips and larynx.
+/// The vowel channels: every muscle, the jaw, the lips' protrusion and the larynx over the
+/// plant's command ranges, the lip aperture from 2 mm (a vowel's lips stay apart) to 25 mm.
 fn vowel_channels() -> Vec<Free> {
+    let r = ArticulatorParams::default();
     let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
-    v.push(free(Channel::Jaw, -3.0, 12.0));
-    v.push(free(Channel::LipAperture, 2.0, 25.0));
-    v.push(free(Channel::LipProtrusion, -5.0, 15.0));
-    v.push(free(Channel::Larynx, -10.0, 10.0));
+    v.push(free(
+        Channel::Jaw,
+        r.jaw_rotation_deg[0],
+        r.jaw_rotation_deg[1],
+    ));
+    v.push(free(
+        Channel::LipAperture,
+        2.0,
+        25.0_f32.min(r.lip_aperture_mm[1]),
+    ));
+    v.push(free(
+        Channel::LipProtrusion,
+        r.lip_protrusion_mm[0],
+        r.lip_protrusion_mm[1],
+    ));
+    v.push(free(
+        Channel::Larynx,
+        r.larynx_height_mm[0],
+        r.larynx_height_mm[1],
+    ));
     v
 }
 
-/// Tongue-tip channel sets: the tip muscles, then with GGP, then with the jaw; `extra` is in
-/// every set.
+/// Tongue-tip channel sets: the tip muscles, then with GGP, then with the jaw, then the whole
+/// tongue with the jaw's rotation and translation and the larynx (the tip's place depends on
+/// the body under it: an apical stop or channel is braced by the other muscles, some relaxed
+/// beyond rest so that the stretch does not recruit them); `extra` is in every set.
 fn tip_channels(extra: &[Free]) -> Vec<Vec<Free>> {
     let tip = [lam(Muscle::Gga), lam(Muscle::Sl), lam(Muscle::Il)];
     let mut a: Vec<Free> = tip.to_vec();
@@ -368,8 +405,71 @@ fn tip_channels(extra: &[Free]) -> Vec<Vec<Free>> {
     let mut b = vec![lam(Muscle::Ggp)];
     b.extend_from_slice(&a);
     let mut c = b.clone();
-    c.push(free(Channel::Jaw, -3.0, 12.0));
-    vec![a, b, c]
+    let r = ArticulatorParams::default();
+    c.push(free(
+        Channel::Jaw,
+        r.jaw_rotation_deg[0],
+        r.jaw_rotation_deg[1],
+    ));
+    let mut d: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
+    d.extend_from_slice(extra);
+    d.push(free(
+        Channel::Jaw,
+        r.jaw_rotation_deg[0],
+        r.jaw_rotation_deg[1],
+    ));
+    d.push(free(
+        Channel::JawTranslation,
+        r.jaw_translation_mm[0],
+        r.jaw_translation_mm[1],
+    ));
+    d.push(free(
+        Channel::Larynx,
+        r.larynx_height_mm[0],
+        r.larynx_height_mm[1],
+    ));
+    vec![a, b, c, d]
+}
+
+/// Dorsal stop channel sets, after the seed's \[k\] (Perrier et al. 2003, §3.1): GGP and STY
+/// recruited (λ below rest) and the other tongue muscles not recruited (λ at or above rest, so
+/// that the vowel's activation is withdrawn); then with the jaw and the larynx (the hyoid rises
+/// with the dorsum).
+fn dorsal_channels() -> Vec<Vec<Free>> {
+    let mut a = Vec::new();
+    for m in Muscle::ALL {
+        let r = m.lambda_range_mm();
+        a.push(match m {
+            Muscle::Ggp | Muscle::Sty => free(Channel::Lambda(m), -r, 0.0),
+            _ => free(Channel::Lambda(m), 0.0, r),
+        });
+    }
+    let mut b = a.clone();
+    let r = ArticulatorParams::default();
+    b.push(free(
+        Channel::Jaw,
+        r.jaw_rotation_deg[0],
+        r.jaw_rotation_deg[1],
+    ));
+    b.push(free(
+        Channel::Larynx,
+        r.larynx_height_mm[0],
+        r.larynx_height_mm[1],
+    ));
+    vec![a, b]
+}
+
+/// A hint as channel–value pairs: `(muscle, Δλ mm)` for the muscles named, then the jaw's
+/// rotation (°) and translation (mm) and the larynx height (mm).
+fn hint(lambda: &[(Muscle, f32)], jaw: [f32; 2], larynx: f32) -> Vec<(Channel, f32)> {
+    let mut h: Vec<(Channel, f32)> = lambda
+        .iter()
+        .map(|&(m, v)| (Channel::Lambda(m), v))
+        .collect();
+    h.push((Channel::Jaw, jaw[0]));
+    h.push((Channel::JawTranslation, jaw[1]));
+    h.push((Channel::Larynx, larynx));
+    h
 }
 
 /// Every posture of the table with its goal, in table order.
@@ -380,6 +480,7 @@ pub fn specs() -> Result<Vec<Spec>> {
         kind: PostureKind::Vowel,
         goal: Goal::Vowel(goal),
         channel_sets: vec![vowel_channels()],
+        hint: Vec::new(),
     };
     for name in ["i", "e", "ɛ", "æ", "a", "ɑ", "ɔ", "o", "u", "ʊ", "ʌ"] {
         let ipa = if name == "a" { "ɑ" } else { name };
@@ -398,7 +499,8 @@ pub fn specs() -> Result<Vec<Spec>> {
             source: "uniform tube, with the SDs of ʌ (Hillenbrand et al. 1995, men)".into(),
         },
     ));
-    let body = |name, places, spans, contexts| Spec {
+    use Muscle::{Gga, Ggp, Hyo, Il, Sl, Sty, Ver};
+    let body = |name, places, spans, contexts, hint| Spec {
         name,
         kind: PostureKind::Consonant(Tier::TongueBody),
         goal: Goal::Closure(ClosureGoal {
@@ -408,22 +510,34 @@ pub fn specs() -> Result<Vec<Spec>> {
             max_time_s: 0.1,
             preferred_time_s: 0.075,
         }),
-        channel_sets: vec![vec![
-            free(Channel::Lambda(Muscle::Ggp), -20.0, 0.0),
-            free(Channel::Lambda(Muscle::Sty), -20.0, 0.0),
-        ]],
+        channel_sets: dorsal_channels(),
+        hint,
     };
     out.push(body(
         "k_front",
         &[Place::HardPalate],
         &[Place::Velum],
         &["i"],
+        hint(&[(Ggp, -11.0), (Sty, -10.0)], [-2.0, 1.0], 11.0),
     ));
     out.push(body(
         "k_back",
         &[Place::Velum],
         &[Place::HardPalate],
         &["a", "u"],
+        hint(
+            &[
+                (Ggp, -3.0),
+                (Sty, -20.0),
+                (Gga, 10.0),
+                (Hyo, 10.0),
+                (Sl, 10.0),
+                (Il, 10.0),
+                (Ver, 5.0),
+            ],
+            [-2.0, 0.0],
+            14.0,
+        ),
     ));
     out.push(Spec {
         name: "t",
@@ -436,8 +550,19 @@ pub fn specs() -> Result<Vec<Spec>> {
             preferred_time_s: 0.06,
         }),
         channel_sets: tip_channels(&[]),
+        hint: hint(
+            &[
+                (Sl, -20.0),
+                (Ver, -3.0),
+                (Gga, 20.0),
+                (Sty, 15.0),
+                (Il, 15.0),
+            ],
+            [-3.0, 0.0],
+            8.0,
+        ),
     });
-    let tip = |name, area_cm2, behind_lips_cm, places, extra: &[Free]| Spec {
+    let tip = |name, area_cm2, behind_lips_cm, places, extra: &[Free], hint| Spec {
         name,
         kind: PostureKind::Consonant(Tier::TongueTip),
         goal: Goal::Constriction(ConstrictionGoal {
@@ -448,16 +573,59 @@ pub fn specs() -> Result<Vec<Spec>> {
             at_lips: false,
         }),
         channel_sets: tip_channels(extra),
+        hint,
     };
-    out.push(tip("s", [0.05, 0.15], Some([1.5, 2.5]), &[], &[]));
+    out.push(tip(
+        "s",
+        [0.05, 0.15],
+        Some([1.5, 2.5]),
+        &[],
+        &[],
+        hint(
+            &[
+                (Ggp, -15.2),
+                (Gga, -14.6),
+                (Hyo, 14.9),
+                (Sty, 10.8),
+                (Ver, -6.4),
+                (Sl, -14.9),
+                (Il, 14.6),
+            ],
+            [-2.1, 4.5],
+            6.9,
+        ),
+    ));
     out.push(tip(
         "sh",
         [0.1, 0.3],
         Some([2.5, 4.0]),
         &[],
         &[free(Channel::LipProtrusion, 3.0, 5.0)],
+        hint(
+            &[
+                (Ggp, -6.6),
+                (Gga, 15.3),
+                (Hyo, 3.6),
+                (Sty, 18.4),
+                (Ver, 5.5),
+                (Sl, 12.1),
+                (Il, 15.8),
+            ],
+            [-2.3, 5.8],
+            3.7,
+        ),
     ));
-    out.push(tip("l", [0.2, 0.4], None, &[Place::Alveolar], &[]));
+    out.push(tip(
+        "l",
+        [0.2, 0.4],
+        None,
+        &[Place::Alveolar],
+        &[],
+        Vec::new(),
+    ));
+    // A bilateral closure from an open vowel takes the lips most of the 75 ms transition (the
+    // command crosses zero aperture about 55 ms in); a stop aims beyond it, so closing within
+    // 100 ms, as the dorsal stops, is the goal.
     out.push(Spec {
         name: "p",
         kind: PostureKind::Consonant(Tier::Lips),
@@ -465,10 +633,11 @@ pub fn specs() -> Result<Vec<Spec>> {
             places: &[Place::Labial],
             spans: &[],
             contexts: &["a"],
-            max_time_s: 0.05,
-            preferred_time_s: 0.04,
+            max_time_s: 0.1,
+            preferred_time_s: 0.075,
         }),
         channel_sets: vec![vec![free(Channel::LipAperture, -10.0, 0.0)]],
+        hint: Vec::new(),
     });
     out.push(Spec {
         name: "f",
@@ -481,6 +650,7 @@ pub fn specs() -> Result<Vec<Spec>> {
             at_lips: true,
         }),
         channel_sets: vec![vec![free(Channel::LipAperture, 0.0, 8.0)]],
+        hint: Vec::new(),
     });
     Ok(out)
 }
@@ -509,10 +679,13 @@ fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
 const ALVEOLAR_MM: f32 = 15.0;
 
 impl Rig {
-    /// The generic male speaker's plant with default parameters.
+    /// The generic male speaker's plant, with the parameters the speech engine runs it with
+    /// ([`crate::engine`]: its control frame and mechanics step at the default sample rate).
     pub fn new() -> Result<Rig> {
         let speaker = Speaker::generic_male();
-        let plant = Plant::new(&speaker, PlantParams::default())
+        let synth = EngineSettings::default().synthesizer()?;
+        let params = *synth.plant().params();
+        let plant = Plant::new(&speaker, params)
             .map_err(|e| Error::Internal(format!("the generic plant: {e}")))?;
         let rest = MotorCommand::rest(&speaker);
         let sp = plant.speaker();
@@ -552,6 +725,11 @@ impl Rig {
             rest,
             section_place,
         })
+    }
+
+    /// The control frame, s.
+    pub fn frame_s(&self) -> f32 {
+        self.plant.params().frame_s
     }
 
     /// The rest command.
@@ -890,6 +1068,8 @@ pub struct ContextClosure {
     pub closure_s: Option<f32>,
     /// Frames open at the place again after the first closure, and frames after it in all.
     pub reopened: [usize; 2],
+    /// Frames in the run.
+    pub frames: usize,
     /// Frames with a section closed outside the places the closure may span, and the first
     /// such place.
     pub elsewhere: (usize, Option<Place>),
@@ -976,6 +1156,7 @@ impl ContextClosure {
             context,
             closure_s: first.map(|i| run.frames[i].t_s),
             reopened: [open, after],
+            frames: run.frames.len(),
             elsewhere,
             place: centre.map(|c| c.1),
             behind_lips_cm: centre.map(|c| c.0),
@@ -1122,9 +1303,6 @@ pub enum Eval {
     Constriction(ConstrictionEval),
 }
 
-/// Frames of a consonant run.
-const RUN_FRAMES: usize = 225;
-
 /// Cost of closing at `t_s`: 0 up to the preferred time, 2 at the latest, quadratic between,
 /// then rising on linearly with the same slope.
 fn lateness(g: &ClosureGoal, t_s: f32) -> f64 {
@@ -1177,8 +1355,7 @@ pub fn goal_cost(goal: &Goal, eval: &Eval) -> f64 {
                     total += 100.0 * INFEASIBLE;
                     continue;
                 }
-                let frames = RUN_FRAMES.max(1) as f64;
-                total += 5.0 * e.elsewhere.0 as f64 / frames;
+                total += 5.0 * e.elsewhere.0 as f64 / e.frames.max(1) as f64;
                 let pen = f64::from((e.penetration_mm - MAX_PENETRATION_MM).max(0.0));
                 total += 10.0 * pen;
                 total += match e.closure_s {
@@ -1350,6 +1527,7 @@ pub fn effort(p: &Posture, rest: &MotorCommand) -> f64 {
 fn all_channels() -> impl Iterator<Item = Channel> {
     Muscle::ALL.into_iter().map(Channel::Lambda).chain([
         Channel::Jaw,
+        Channel::JawTranslation,
         Channel::LipAperture,
         Channel::LipProtrusion,
         Channel::Larynx,
@@ -1595,7 +1773,7 @@ pub fn fit_one(rig: &Rig, spec: &Spec, table: &[Posture], s: &FitSettings) -> Re
     let (scan, wide, polish) = if vowel {
         (300.0, 500.0, 300.0)
     } else {
-        (60.0, 150.0, 100.0)
+        (150.0, 400.0, 200.0)
     };
     let budget = |n: f64| ((n * s.budget) as usize).max(8);
     let mut best: Option<Row> = None;
@@ -1622,6 +1800,15 @@ pub fn fit_one(rig: &Rig, spec: &Spec, table: &[Posture], s: &FitSettings) -> Re
         let mut order: Vec<usize> = (0..points.len()).collect();
         order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
         let mut starts = vec![from_rest.clone()];
+        if !spec.hint.is_empty() {
+            let hinted = encode(frees, |c| {
+                spec.hint
+                    .iter()
+                    .find(|h| h.0 == c)
+                    .map_or(c.rest(rig.rest()), |h| h.1)
+            });
+            starts.push(hinted);
+        }
         for &i in &order {
             let apart = starts[1..].iter().all(|q| {
                 let d2: f64 = q
@@ -1634,7 +1821,7 @@ pub fn fit_one(rig: &Rig, spec: &Spec, table: &[Posture], s: &FitSettings) -> Re
             if apart {
                 starts.push(points[i].clone());
             }
-            if starts.len() == 4 {
+            if starts.len() == 4 + usize::from(!spec.hint.is_empty()) {
                 break;
             }
         }

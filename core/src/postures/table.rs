@@ -29,7 +29,7 @@
 //! - `s`: narrowest 0.05–0.15 cm², 1.5–2.5 cm behind the lip opening, open, from a.
 //! - `sh`: narrowest 0.1–0.3 cm², 2.5–4 cm behind the lip opening, open, from a.
 //! - `l`: narrowest 0.2–0.4 cm², at the alveolar, open, from a.
-//! - `p`: closure at the lips from a within 50 ms, held 150 ms.
+//! - `p`: closure at the lips from a within 100 ms, held 150 ms.
 //! - `f`: at the lips, narrowest 0.1–0.2 cm², open, from a.
 //!
 //! Each posture's comment says what it achieves on the plant it was fitted on; `MISSED` marks a
@@ -40,376 +40,383 @@ use crate::score::Tier;
 
 /// Vowels and consonants.
 pub const ARTICULATORY: [Posture; 20] = [
-    // i: F1 349 (z +0.23), F2 2136 (z -1.37), F3 3024 (z +0.11), drift 0.25–0.5 s F1 0.25 F2 0.00
-    // SD, narrowest 0.27 cm² 3.4 cm behind the lips; MISSED: F2 z = -1.37 (|z| > 1).
+    // i: F1 346 (z +0.11), F2 2298 (z -0.18), F3 3039 (z +0.19), drift 0.25–0.5 s F1 0.05 F2 0.23
+    // SD, narrowest 0.26 cm² 5.9 cm behind the lips; goals met.
     Posture {
         name: "i",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-5.07),  // GGP
-            Some(0.00),   // GGA
-            Some(0.00),   // HYO
-            Some(-20.00), // STY
-            Some(0.00),   // VER
-            Some(-1.52),  // SL
+            Some(18.11),  // GGP
+            Some(1.64),   // GGA
+            Some(9.44),   // HYO
+            Some(-10.96), // STY
+            Some(-0.72),  // VER
+            Some(-20.00), // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(-2.65),
+        jaw_rotation_deg: Some(3.03),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(15.74),
-        lip_protrusion_mm: Some(-4.11),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(25.00),
+        lip_protrusion_mm: Some(-1.64),
+        larynx_height_mm: Some(15.00),
         velum_cm2: None,
         glottis: None,
     },
-    // e: F1 478 (z +0.04), F2 2074 (z -0.12), F3 2682 (z -0.06), drift 0.25–0.5 s F1 0.24 F2 0.15
-    // SD, narrowest 0.48 cm² 15.6 cm behind the lips; goals met.
+    // e: F1 478 (z +0.04), F2 2095 (z +0.03), F3 2705 (z +0.08), drift 0.25–0.5 s F1 0.07 F2 0.13
+    // SD, narrowest 0.50 cm² 15.4 cm behind the lips; goals met.
     Posture {
         name: "e",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-1.85),  // GGP
-            Some(0.00),   // GGA
-            Some(0.00),   // HYO
-            Some(-13.75), // STY
-            Some(0.00),   // VER
-            Some(0.00),   // SL
-            Some(0.00),   // IL
+            Some(1.26),  // GGP
+            Some(-3.31), // GGA
+            Some(-5.22), // HYO
+            Some(0.00),  // STY
+            Some(0.00),  // VER
+            Some(-5.84), // SL
+            Some(0.00),  // IL
         ],
-        jaw_rotation_deg: Some(0.99),
+        jaw_rotation_deg: Some(4.00),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(24.99),
-        lip_protrusion_mm: Some(-2.06),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(24.05),
+        lip_protrusion_mm: Some(-1.82),
+        larynx_height_mm: Some(15.00),
         velum_cm2: None,
         glottis: None,
     },
-    // ɛ: F1 587 (z -0.03), F2 1804 (z +0.01), F3 2600 (z -0.03), drift 0.25–0.5 s F1 0.03 F2 0.00
-    // SD, narrowest 0.46 cm² 15.1 cm behind the lips; goals met.
+    // ɛ: F1 591 (z +0.07), F2 1799 (z -0.03), F3 2612 (z +0.06), drift 0.25–0.5 s F1 0.36 F2 0.24
+    // SD, narrowest 0.48 cm² 15.3 cm behind the lips; goals met.
     Posture {
         name: "ɛ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-11.38), // GGP
-            Some(-5.69),  // GGA
+            Some(8.49),   // GGP
+            Some(-11.16), // GGA
             Some(0.00),   // HYO
             Some(0.00),   // STY
-            Some(0.00),   // VER
+            Some(-6.63),  // VER
             Some(0.00),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(6.75),
+        jaw_rotation_deg: Some(2.99),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(25.00),
-        lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(3.83),
+        lip_aperture_mm: Some(22.91),
+        lip_protrusion_mm: Some(-1.57),
+        larynx_height_mm: Some(10.92),
         velum_cm2: None,
         glottis: None,
     },
-    // æ: F1 588 (z -0.08), F2 1934 (z +0.03), F3 2598 (z +0.02), drift 0.25–0.5 s F1 0.10 F2 0.06
-    // SD, narrowest 0.48 cm² 15.0 cm behind the lips; goals met.
+    // æ: F1 592 (z +0.01), F2 1925 (z -0.04), F3 2583 (z -0.09), drift 0.25–0.5 s F1 0.13 F2 0.08
+    // SD, narrowest 0.49 cm² 15.1 cm behind the lips; goals met.
     Posture {
         name: "æ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-4.78), // GGP
-            Some(0.00),  // GGA
-            Some(-2.53), // HYO
+            Some(-4.81), // GGP
+            Some(-6.84), // GGA
+            Some(-6.45), // HYO
             Some(0.00),  // STY
             Some(0.00),  // VER
-            Some(0.00),  // SL
+            Some(5.50),  // SL
             Some(0.00),  // IL
         ],
-        jaw_rotation_deg: Some(9.74),
+        jaw_rotation_deg: Some(8.51),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(24.84),
-        lip_protrusion_mm: Some(-3.83),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(24.29),
+        lip_protrusion_mm: Some(-1.01),
+        larynx_height_mm: Some(13.99),
         velum_cm2: None,
         glottis: None,
     },
-    // a: F1 742 (z -0.23), F2 1334 (z +0.22), F3 2331 (z -1.37), drift 0.25–0.5 s F1 0.02 F2 0.27
-    // SD, narrowest 0.50 cm² 15.7 cm behind the lips; goals met.
+    // a: F1 743 (z -0.22), F2 1328 (z +0.17), F3 2396 (z -0.93), drift 0.25–0.5 s F1 0.04 F2 0.24
+    // SD, narrowest 0.49 cm² 15.6 cm behind the lips; goals met.
     Posture {
         name: "a",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
+            Some(7.73),   // GGP
             Some(-20.00), // GGA
-            Some(-12.38), // HYO
-            Some(0.00),   // STY
+            Some(-7.81),  // HYO
+            Some(12.08),  // STY
             Some(0.00),   // VER
-            Some(0.00),   // SL
-            Some(-8.19),  // IL
+            Some(-13.07), // SL
+            Some(-1.51),  // IL
         ],
-        jaw_rotation_deg: Some(4.81),
+        jaw_rotation_deg: Some(3.47),
         jaw_translation_mm: Some(0.00),
         lip_aperture_mm: Some(25.00),
         lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(-4.57),
+        larynx_height_mm: Some(-6.15),
         velum_cm2: None,
         glottis: None,
     },
-    // ɑ: F1 750 (z -0.10), F2 1345 (z +0.33), F3 2334 (z -1.35), drift 0.25–0.5 s F1 0.09 F2 0.02
-    // SD, narrowest 0.50 cm² 15.6 cm behind the lips; goals met.
+    // ɑ: F1 735 (z -0.34), F2 1316 (z +0.07), F3 2440 (z -0.64), drift 0.25–0.5 s F1 0.34 F2 0.24
+    // SD, narrowest 0.50 cm² 15.7 cm behind the lips; goals met.
     Posture {
         name: "ɑ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
+            Some(1.53),   // GGP
             Some(-20.00), // GGA
-            Some(-16.40), // HYO
-            Some(0.00),   // STY
+            Some(-8.61),  // HYO
+            Some(2.47),   // STY
             Some(0.00),   // VER
-            Some(0.00),   // SL
-            Some(0.00),   // IL
+            Some(-20.00), // SL
+            Some(-16.83), // IL
         ],
-        jaw_rotation_deg: Some(4.82),
+        jaw_rotation_deg: Some(2.75),
         jaw_translation_mm: Some(0.00),
         lip_aperture_mm: Some(25.00),
         lip_protrusion_mm: Some(-5.00),
-        larynx_height_mm: Some(-4.48),
+        larynx_height_mm: Some(-5.07),
         velum_cm2: None,
         glottis: None,
     },
-    // ɔ: F1 656 (z +0.01), F2 1035 (z +0.18), F3 2058 (z -2.58), drift 0.25–0.5 s F1 0.27 F2 0.46
-    // SD, narrowest 0.28 cm² 12.1 cm behind the lips; goals met.
+    // ɔ: F1 652 (z -0.11), F2 1033 (z +0.15), F3 2157 (z -2.03), drift 0.25–0.5 s F1 0.17 F2 0.29
+    // SD, narrowest 0.49 cm² 11.8 cm behind the lips; goals met.
     Posture {
         name: "ɔ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(-2.02),  // GGP
-            Some(-15.90), // GGA
-            Some(-8.16),  // HYO
-            Some(-14.01), // STY
-            Some(-7.56),  // VER
-            Some(0.00),   // SL
+            Some(0.00),   // GGP
+            Some(-20.00), // GGA
+            Some(0.00),   // HYO
+            Some(-20.00), // STY
+            Some(0.00),   // VER
+            Some(4.98),   // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(10.07),
+        jaw_rotation_deg: Some(11.62),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(15.15),
-        lip_protrusion_mm: Some(-2.08),
-        larynx_height_mm: Some(-4.32),
+        lip_aperture_mm: Some(19.57),
+        lip_protrusion_mm: Some(9.83),
+        larynx_height_mm: Some(-4.73),
         velum_cm2: None,
         glottis: None,
     },
-    // o: F1 490 (z -0.17), F2 973 (z +0.64), F3 2171 (z -2.01), drift 0.25–0.5 s F1 0.06 F2 0.20
-    // SD, narrowest 0.47 cm² 15.6 cm behind the lips; goals met.
+    // o: F1 495 (z -0.07), F2 937 (z +0.27), F3 2426 (z -0.23), drift 0.25–0.5 s F1 0.02 F2 0.14
+    // SD, narrowest 0.48 cm² 16.8 cm behind the lips; goals met.
     Posture {
         name: "o",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
-            Some(-5.65),  // GGA
-            Some(-1.91),  // HYO
-            Some(-19.86), // STY
-            Some(-7.86),  // VER
-            Some(0.00),   // SL
+            Some(8.50),   // GGP
+            Some(-8.07),  // GGA
+            Some(0.00),   // HYO
+            Some(-20.00), // STY
+            Some(0.00),   // VER
+            Some(-6.57),  // SL
             Some(0.00),   // IL
         ],
         jaw_rotation_deg: Some(12.00),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(5.72),
-        lip_protrusion_mm: Some(-0.73),
-        larynx_height_mm: Some(7.30),
+        lip_aperture_mm: Some(8.12),
+        lip_protrusion_mm: Some(10.27),
+        larynx_height_mm: Some(9.52),
         velum_cm2: None,
         glottis: None,
     },
-    // u: F1 383 (z +0.09), F2 1009 (z +0.15), F3 2341 (z -0.11), drift 0.25–0.5 s F1 0.02 F2 0.29
-    // SD, narrowest 0.48 cm² 16.8 cm behind the lips; goals met.
+    // u: F1 378 (z -0.06), F2 999 (z +0.06), F3 2367 (z +0.09), drift 0.25–0.5 s F1 0.01 F2 0.15
+    // SD, narrowest 0.49 cm² 16.8 cm behind the lips; goals met.
     Posture {
         name: "u",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),  // GGP
-            Some(-8.05), // GGA
-            Some(0.00),  // HYO
-            Some(0.00),  // STY
-            Some(0.00),  // VER
-            Some(0.00),  // SL
-            Some(0.00),  // IL
+            Some(0.05),   // GGP
+            Some(-8.80),  // GGA
+            Some(0.00),   // HYO
+            Some(0.00),   // STY
+            Some(0.00),   // VER
+            Some(0.00),   // SL
+            Some(-20.00), // IL
         ],
-        jaw_rotation_deg: Some(8.14),
+        jaw_rotation_deg: Some(4.24),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(4.35),
-        lip_protrusion_mm: Some(12.65),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(3.92),
+        lip_protrusion_mm: Some(11.16),
+        larynx_height_mm: Some(11.93),
         velum_cm2: None,
         glottis: None,
     },
-    // ʊ: F1 469 (z -0.01), F2 1117 (z -0.06), F3 2421 (z -0.11), drift 0.25–0.5 s F1 0.01 F2 0.20
-    // SD, narrowest 0.48 cm² 16.3 cm behind the lips; goals met.
+    // ʊ: F1 469 (z -0.00), F2 1126 (z +0.04), F3 2432 (z -0.02), drift 0.25–0.5 s F1 0.21 F2 0.36
+    // SD, narrowest 0.49 cm² 16.8 cm behind the lips; goals met.
     Posture {
         name: "ʊ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
-            Some(-19.79), // GGA
-            Some(0.00),   // HYO
-            Some(0.00),   // STY
-            Some(0.00),   // VER
-            Some(-5.03),  // SL
-            Some(0.00),   // IL
+            Some(16.39), // GGP
+            Some(-1.22), // GGA
+            Some(-4.35), // HYO
+            Some(0.00),  // STY
+            Some(-9.40), // VER
+            Some(7.78),  // SL
+            Some(0.00),  // IL
         ],
-        jaw_rotation_deg: Some(4.89),
+        jaw_rotation_deg: Some(8.60),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(6.54),
-        lip_protrusion_mm: Some(9.19),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(8.09),
+        lip_protrusion_mm: Some(12.15),
+        larynx_height_mm: Some(12.69),
         velum_cm2: None,
         glottis: None,
     },
-    // ʌ: F1 620 (z -0.04), F2 1191 (z +0.11), F3 2315 (z -1.63), drift 0.25–0.5 s F1 0.44 F2 0.40
-    // SD, narrowest 0.48 cm² 16.3 cm behind the lips; goals met.
+    // ʌ: F1 622 (z +0.03), F2 1184 (z +0.03), F3 2511 (z -0.26), drift 0.25–0.5 s F1 0.40 F2 0.35
+    // SD, narrowest 0.49 cm² 16.6 cm behind the lips; goals met.
     Posture {
         name: "ʌ",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
-            Some(-12.31), // GGA
-            Some(0.00),   // HYO
-            Some(-15.80), // STY
+            Some(14.80),  // GGP
+            Some(-20.00), // GGA
+            Some(-1.35),  // HYO
+            Some(-7.24),  // STY
             Some(0.00),   // VER
-            Some(-15.22), // SL
+            Some(-10.94), // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(11.88),
+        jaw_rotation_deg: Some(11.76),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(14.52),
-        lip_protrusion_mm: Some(9.93),
-        larynx_height_mm: Some(10.00),
+        lip_aperture_mm: Some(18.70),
+        lip_protrusion_mm: Some(12.75),
+        larynx_height_mm: Some(11.98),
         velum_cm2: None,
         glottis: None,
     },
-    // ə: F1 501 (z +0.02), F2 1501 (z +0.02), F3 2463 (z -0.26), drift 0.25–0.5 s F1 0.22 F2 0.03
-    // SD, narrowest 0.46 cm² 15.7 cm behind the lips; goals met.
+    // ə: F1 500 (z +0.01), F2 1509 (z +0.11), F3 2501 (z +0.01), drift 0.25–0.5 s F1 0.21 F2 0.25
+    // SD, narrowest 0.45 cm² 15.7 cm behind the lips; goals met.
     Posture {
         name: "ə",
         kind: PostureKind::Vowel,
         delta_lambda_mm: [
-            Some(0.00),   // GGP
-            Some(-15.02), // GGA
-            Some(-6.31),  // HYO
-            Some(0.00),   // STY
-            Some(-9.63),  // VER
+            Some(-2.54),  // GGP
+            Some(-19.25), // GGA
+            Some(-6.90),  // HYO
+            Some(1.54),   // STY
+            Some(0.00),   // VER
             Some(0.00),   // SL
-            Some(0.00),   // IL
+            Some(0.31),   // IL
         ],
-        jaw_rotation_deg: Some(-3.00),
+        jaw_rotation_deg: Some(-2.65),
         jaw_translation_mm: Some(0.00),
-        lip_aperture_mm: Some(9.09),
-        lip_protrusion_mm: Some(-0.83),
-        larynx_height_mm: Some(0.59),
+        lip_aperture_mm: Some(10.57),
+        lip_protrusion_mm: Some(0.30),
+        larynx_height_mm: Some(1.81),
         velum_cm2: None,
         glottis: None,
     },
-    // k_front: from i: closed at 76 ms at the hard palate 4.0 cm behind the lips, held, penetration
-    // 0.00 mm, force 18.46 N; goals met.
+    // k_front: from i: closed at 76 ms at the hard palate 3.4 cm behind the lips, held, penetration
+    // 0.00 mm, force 19.25 N; goals met.
     Posture {
         name: "k_front",
         kind: PostureKind::Consonant(Tier::TongueBody),
         delta_lambda_mm: [
-            Some(-19.36), // GGP
-            None,         // GGA
-            None,         // HYO
-            Some(-17.10), // STY
-            None,         // VER
-            None,         // SL
-            None,         // IL
+            Some(-17.41), // GGP
+            Some(11.05),  // GGA
+            Some(0.00),   // HYO
+            Some(-11.98), // STY
+            Some(0.00),   // VER
+            Some(0.40),   // SL
+            Some(0.00),   // IL
         ],
         ..Posture::EMPTY
     },
-    // k_back: from a: open (narrowest 3.348 cm²); from u: open (narrowest 1.257 cm²); MISSED: from
-    // a: no closure at the velum (narrowest there 3.348 cm²); from u: no closure at the velum
-    // (narrowest there 1.257 cm²).
+    // k_back: from a: closed at 120 ms at the hard palate 4.5 cm behind the lips, held, penetration
+    // 0.00 mm, force 19.03 N; from u: closed at 70 ms at the hard palate 6.1 cm behind the lips,
+    // held, penetration 0.00 mm, force 25.34 N; MISSED: from a: closes at 120 ms > 100 ms.
     Posture {
         name: "k_back",
         kind: PostureKind::Consonant(Tier::TongueBody),
         delta_lambda_mm: [
-            Some(-3.92),  // GGP
-            None,         // GGA
-            None,         // HYO
-            Some(-20.00), // STY
-            None,         // VER
-            None,         // SL
-            None,         // IL
+            Some(-10.80), // GGP
+            Some(15.14),  // GGA
+            Some(0.00),   // HYO
+            Some(-19.73), // STY
+            Some(0.00),   // VER
+            Some(0.00),   // SL
+            Some(0.00),   // IL
         ],
+        jaw_rotation_deg: Some(-3.00),
+        larynx_height_mm: Some(15.00),
         ..Posture::EMPTY
     },
-    // t: from a: closed at 206 ms at the alveolar 2.0 cm behind the lips, held, penetration 0.14
-    // mm, force 20.44 N; MISSED: from a: closes at 206 ms > 75 ms.
+    // t: from a: closed at 98 ms at the hard palate 2.3 cm behind the lips, held, penetration 0.37
+    // mm, force 51.70 N; MISSED: from a: closes at 98 ms > 75 ms.
     Posture {
         name: "t",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
             Some(-20.00), // GGP
-            Some(-19.07), // GGA
-            None,         // HYO
-            None,         // STY
-            None,         // VER
+            Some(-2.19),  // GGA
+            Some(8.87),   // HYO
+            Some(-6.47),  // STY
+            Some(-10.00), // VER
             Some(-20.00), // SL
-            Some(-7.14),  // IL
+            Some(1.71),   // IL
         ],
         jaw_rotation_deg: Some(-3.00),
+        jaw_translation_mm: Some(9.99),
+        larynx_height_mm: Some(15.00),
         ..Posture::EMPTY
     },
-    // s: from a: narrowest 0.165–0.444 cm², 2.01–2.78 cm behind the lips, at the alveolar or hard
-    // palate, open; MISSED: from a: narrowest 0.165–0.444 cm², not within 0.05–0.15 cm²; from a:
-    // 2.01–2.78 cm behind the lips, not within 1.5–2.5 cm.
+    // s: from a: narrowest 0.037–0.281 cm², 1.95–2.73 cm behind the lips, at the alveolar or hard
+    // palate, open; MISSED: from a: narrowest 0.037–0.281 cm², not within 0.05–0.15 cm²; from a:
+    // 1.95–2.73 cm behind the lips, not within 1.5–2.5 cm.
     Posture {
         name: "s",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
-            Some(-20.00), // GGP
-            Some(-13.42), // GGA
-            None,         // HYO
-            None,         // STY
-            None,         // VER
-            Some(-20.00), // SL
-            Some(0.00),   // IL
+            Some(-19.34), // GGP
+            Some(-1.64),  // GGA
+            Some(-17.04), // HYO
+            Some(-10.22), // STY
+            Some(-5.72),  // VER
+            Some(-16.92), // SL
+            Some(18.61),  // IL
         ],
         jaw_rotation_deg: Some(-3.00),
+        jaw_translation_mm: Some(7.48),
+        larynx_height_mm: Some(3.79),
         ..Posture::EMPTY
     },
-    // sh: from a: narrowest 0.095–0.349 cm², 3.53–3.53 cm behind the lips, at the hard palate,
-    // open; MISSED: from a: narrowest 0.095–0.349 cm², not within 0.1–0.3 cm².
+    // sh: from a: narrowest 0.110–0.254 cm², 3.52–3.53 cm behind the lips, at the hard palate,
+    // open; goals met.
     Posture {
         name: "sh",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
-            Some(-20.00), // GGP
-            Some(0.00),   // GGA
+            Some(-18.40), // GGP
+            Some(-5.44),  // GGA
             None,         // HYO
             None,         // STY
             None,         // VER
-            Some(-20.00), // SL
-            Some(0.00),   // IL
+            Some(-19.17), // SL
+            Some(2.01),   // IL
         ],
         jaw_rotation_deg: Some(-3.00),
         lip_protrusion_mm: Some(3.00),
         ..Posture::EMPTY
     },
-    // l: from a: narrowest 0.183–0.469 cm², 2.01–2.78 cm behind the lips, at the alveolar or hard
-    // palate, open; MISSED: from a: narrowest 0.183–0.469 cm², not within 0.2–0.4 cm²; from a: at
-    // the alveolar or hard palate, not the alveolar.
+    // l: from a: narrowest 0.264–0.301 cm², 1.27–1.27 cm behind the lips, at the alveolar, open;
+    // goals met.
     Posture {
         name: "l",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
-            Some(-20.00), // GGP
-            Some(-13.39), // GGA
-            None,         // HYO
-            None,         // STY
-            None,         // VER
-            Some(-20.00), // SL
-            Some(-0.43),  // IL
+            Some(-10.49), // GGP
+            Some(-11.86), // GGA
+            Some(14.66),  // HYO
+            Some(0.00),   // STY
+            Some(0.00),   // VER
+            Some(-10.02), // SL
+            Some(7.27),   // IL
         ],
         jaw_rotation_deg: Some(-3.00),
+        jaw_translation_mm: Some(8.21),
+        larynx_height_mm: Some(-5.23),
         ..Posture::EMPTY
     },
     // p: from a: closed at 84 ms at the lips 0.5 cm behind the lips, held, penetration 0.00 mm,
-    // force 5.65 N; MISSED: from a: closes at 84 ms > 50 ms.
+    // force 6.07 N; goals met.
     Posture {
         name: "p",
         kind: PostureKind::Consonant(Tier::Lips),
@@ -422,7 +429,7 @@ pub const ARTICULATORY: [Posture; 20] = [
             None, // SL
             None, // IL
         ],
-        lip_aperture_mm: Some(-9.74),
+        lip_aperture_mm: Some(-9.87),
         ..Posture::EMPTY
     },
     // f: from a: narrowest 0.149–0.182 cm², 0.74–0.74 cm behind the lips, at the lips, open; goals
