@@ -54,6 +54,9 @@ pub enum Error {
     /// The sound device could not be opened or stopped working.
     #[error("audio output: {0}")]
     Device(String),
+    /// A result that does not meet its goals (a fitted or checked posture table).
+    #[error("{0}")]
+    Unmet(String),
     /// A failure that is not the user's input (a bug or an unexpected state).
     #[error("internal error: {0}")]
     Internal(String),
@@ -63,7 +66,7 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Internal(_) | Error::Device(_) => 1,
+            Error::Internal(_) | Error::Device(_) | Error::Unmet(_) => 1,
             Error::Io { .. } | Error::Parse { .. } | Error::Usage(_) => 2,
             Error::Score { .. } | Error::Phonemes { .. } => 2,
         }

@@ -10,10 +10,11 @@
 //! - [`vowel`]: sustained vowels from an area function by the time-domain model;
 //! - [`score_file`]: gestural score files in JSON and TOML, strictly validated, and back;
 //! - [`phonemes`]: the phoneme front end, text such as `aka` to a score with default timing;
+//! - [`fit`]: the posture library fitted to its goals on the plant (`tractus fit-postures`);
 //! - [`cli`]: the subcommands of `tractus`, one module each;
 //! - [`midsagittal`]: SVG drawings of the plant's midsagittal shape;
 //! - [`realtime`]: the synthesizer inside an audio callback, steered through lock-free queues
-//!   (the sound device behind the `audio` feature).
+//!   (the sound device behind the `audio` feature);
 //! - [`stft`]: the short-time Fourier transform behind the spectrograms;
 //! - [`loops`]: the loops experiment of the seed, [ɑkɑ] [iki] [uku] [ikɑ], measured;
 //! - [`plots`]: every plot of a render (midsagittal shapes, node trajectories, the area
@@ -23,6 +24,7 @@ pub mod area_csv;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod fit;
 pub mod loops;
 pub mod midsagittal;
 pub mod output;
