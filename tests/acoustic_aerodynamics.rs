@@ -123,6 +123,35 @@ fn closed_lips_hold_the_lung_pressure_and_release_with_a_burst() {
 }
 
 #[test]
+fn a_closing_constriction_does_not_click() {
+    // A vowel, then a dorsal constriction (sections 20–22) narrowing from 0.25 cm² to closed
+    // over 8 ms, as the plant closes a [k], with the glottis opening for a voiceless stop:
+    // the flow through it is inertial and large until the last moment. Stopping it at once
+    // radiates a click (its time derivative) far above the vowel; a closure that narrows
+    // through the frame does not.
+    let mut v = voice();
+    let (y, _) = render(&mut v, 0.3, |t| {
+        let a = if t < 0.15 {
+            0.25 + 4.0 * (1.0 - t / 0.15)
+        } else {
+            (0.25 * (1.0 - (t - 0.15) / 0.008)).max(0.0)
+        };
+        let ph = if t < 0.12 { modal() } else { open_glottis() };
+        (tube_with(20, 23, a), ph)
+    });
+    assert!(v.fault().is_none());
+    let i = |t: f32| (t * FS as f32) as usize;
+    let peak = |a: f32, b: f32| y[i(a)..i(b)].iter().fold(0.0f32, |m, s| m.max(s.abs()));
+    let vowel = peak(0.05, 0.1);
+    let closing = peak(0.145, 0.175);
+    println!("peak |p|: vowel {vowel:.4} Pa, closing {closing:.4} Pa");
+    assert!(
+        closing < vowel,
+        "the closure clicks: {closing} Pa against the vowel's {vowel}"
+    );
+}
+
+#[test]
 fn an_open_port_with_closed_lips_radiates_a_nasal_murmur() {
     let mut v = voice();
     let mut nasal = tube_with(34, 35, 0.0);

@@ -267,6 +267,23 @@ impl Scalar {
     }
 }
 
+/// Smallest loss coefficient a junction ramps from or to (viscous in g/(s·cm⁴), kinetic in
+/// g/cm⁷): far below any section's (a 10 cm² section's viscous loss is about 2e-5, its kinetic
+/// loss as an orifice 6e-6), so that a junction without a loss has a finite opening.
+const MIN_LOSS: f32 = 1e-9;
+
+/// The opening of a junction with loss coefficient `x` (viscous `8πμ∫dx/A²` or kinetic
+/// `ρ/2 (1/A_min − 1/A_down)²`): `x^(−1/2)`, which goes as the area. A shape change ramps the
+/// openings linearly over the frame, as the plant's area does between frames, so a closing
+/// constriction narrows and its flow falls off through the frame instead of stopping at its
+/// first refresh (a ramp of the coefficients themselves, which go as `1/A²`, is all but closed
+/// a fraction of the way from an open section to a closed one: the flow stopped within a
+/// refresh and the closure clicked).
+#[inline]
+fn opening(x: f32) -> f32 {
+    1.0 / libm::sqrtf(x.max(MIN_LOSS))
+}
+
 /// Where the constriction and the port are on the internal grid. A new shape's places take effect
 /// at the next coefficient refresh, together with the coefficients they go with (a port moved
 /// onto a node whose coefficients are still the old shape's could break the stability bound).
@@ -315,8 +332,16 @@ pub struct Voice {
     net: Network,
     oral_c: Ramp<MAX_ORAL>,
     oral_y: Ramp<{ MAX_ORAL + 1 }>,
-    oral_r: Ramp<{ MAX_ORAL + 1 }>,
-    oral_k: Ramp<{ MAX_ORAL + 1 }>,
+    /// The junctions' viscous and kinetic loss coefficients ramp as openings
+    /// ([`opening`]), which go linearly with the area, and are read back each refresh.
+    oral_r_opening: Ramp<{ MAX_ORAL + 1 }>,
+    oral_k_opening: Ramp<{ MAX_ORAL + 1 }>,
+    oral_r: [f32; MAX_ORAL + 1],
+    oral_k: [f32; MAX_ORAL + 1],
+    /// Per internal step changes of the constriction junction's `α` and `β` while it closes
+    /// (see [`Voice::refresh`]); zero otherwise.
+    closing_dalpha: f32,
+    closing_dbeta: f32,
     lip_area: Scalar,
     port_area: Scalar,
     constriction_area: Scalar,
@@ -567,8 +592,12 @@ impl Voice {
             net: Network::new(Layout { oral: 8, nasal: 1 }),
             oral_c: Ramp::new(),
             oral_y: Ramp::new(),
-            oral_r: Ramp::new(),
-            oral_k: Ramp::new(),
+            oral_r_opening: Ramp::new(),
+            oral_k_opening: Ramp::new(),
+            oral_r: [0.0; MAX_ORAL + 1],
+            oral_k: [0.0; MAX_ORAL + 1],
+            closing_dalpha: 0.0,
+            closing_dbeta: 0.0,
             lip_area: Scalar::default(),
             port_area: Scalar::default(),
             constriction_area: Scalar::default(),
@@ -755,6 +784,8 @@ impl Voice {
         self.p_frication = 0.0;
         self.p_aspiration = 0.0;
         self.refresh_countdown = 0;
+        self.closing_dalpha = 0.0;
+        self.closing_dbeta = 0.0;
         self.wall_countdown = 0;
         self.nasal_awake = true;
         self.active_nodes = tube::padded(self.d.layout.nodes());
@@ -865,8 +896,15 @@ impl Voice {
         let steps = d.ramp_refreshes;
         self.oral_c.aim(&self.target_geo.compliance, n, steps);
         self.oral_y.aim(&self.target_geo.admittance, n + 1, steps);
-        self.oral_r.aim(&self.target_geo.poiseuille, n + 1, steps);
-        self.oral_k.aim(&self.target_geo.kinetic, n + 1, steps);
+        let mut to = [0.0; MAX_ORAL + 1];
+        for (o, &r) in to[..=n].iter_mut().zip(&self.target_geo.poiseuille[..=n]) {
+            *o = opening(r);
+        }
+        self.oral_r_opening.aim(&to, n + 1, steps);
+        for (o, &k) in to[..=n].iter_mut().zip(&self.target_geo.kinetic[..=n]) {
+            *o = opening(k);
+        }
+        self.oral_k_opening.aim(&to, n + 1, steps);
         self.lip_area.aim(lip_area, steps);
         self.port_area.aim(tract.nasal_coupling_cm2(), steps);
         self.constriction_area.aim(a_c, steps);
@@ -889,12 +927,30 @@ impl Voice {
         }
     }
 
+    /// The loss coefficients from their ramped openings.
+    fn read_losses(&mut self) {
+        let n = self.d.layout.oral;
+        for (r, &o) in self.oral_r[..=n]
+            .iter_mut()
+            .zip(&self.oral_r_opening.cur[..=n])
+        {
+            *r = 1.0 / (o * o);
+        }
+        for (k, &o) in self.oral_k[..=n]
+            .iter_mut()
+            .zip(&self.oral_k_opening.cur[..=n])
+        {
+            *k = 1.0 / (o * o);
+        }
+    }
+
     fn snap_all(&mut self) {
         let n = self.d.layout.oral;
         self.oral_c.snap(n);
         self.oral_y.snap(n + 1);
-        self.oral_r.snap(n + 1);
-        self.oral_k.snap(n + 1);
+        self.oral_r_opening.snap(n + 1);
+        self.oral_k_opening.snap(n + 1);
+        self.read_losses();
         self.lip_area.snap();
         self.port_area.snap();
         self.constriction_area.snap();
@@ -918,20 +974,21 @@ impl Voice {
             if self.refreshes_left == 0 {
                 self.oral_c.snap(n);
                 self.oral_y.snap(n + 1);
-                self.oral_r.snap(n + 1);
-                self.oral_k.snap(n + 1);
+                self.oral_r_opening.snap(n + 1);
+                self.oral_k_opening.snap(n + 1);
                 self.lip_area.snap();
                 self.port_area.snap();
                 self.constriction_area.snap();
             } else {
                 self.oral_c.advance(n);
                 self.oral_y.advance(n + 1);
-                self.oral_r.advance(n + 1);
-                self.oral_k.advance(n + 1);
+                self.oral_r_opening.advance(n + 1);
+                self.oral_k_opening.advance(n + 1);
                 self.lip_area.advance();
                 self.port_area.advance();
                 self.constriction_area.advance();
             }
+            self.read_losses();
         }
         let sc = self.d.sc;
         let o = ORAL_START;
@@ -951,8 +1008,8 @@ impl Voice {
             // `K_j U_dc²`), a closure stops it at once, and the resistances stay passive
             // whatever the flow does: a nasal path that carries part of the flow cannot turn
             // them into pumps.
-            let k_tract: f32 = self.oral_k.cur[1..=n].iter().sum();
-            let r_tract: f32 = self.oral_r.cur[1..=n].iter().sum();
+            let k_tract: f32 = self.oral_k[1..=n].iter().sum();
+            let r_tract: f32 = self.oral_r[1..=n].iter().sum();
             let flow = &self.d.flow;
             // Mean glottal area: the abduction plus the vibrating part averaged over a cycle
             // (the pulse averages to about half its open quotient).
@@ -979,8 +1036,8 @@ impl Voice {
             let alpha = &mut self.net.alpha[o + 1..=o + n];
             let beta = &mut self.net.beta[o + 1..=o + n];
             let y = &self.oral_y.cur[1..=n];
-            let r = &self.oral_r.cur[1..=n];
-            let k = &self.oral_k.cur[1..=n];
+            let r = &self.oral_r[1..=n];
+            let k = &self.oral_k[1..=n];
             for ((((a, b), &y), &r), &k) in
                 alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(r).zip(k)
             {
@@ -992,6 +1049,30 @@ impl Voice {
             // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
             // the DC flow is added back before it acts.
             self.net.set_dc_compensation((sc.loss - 1.0) * udc);
+
+            // A closing constriction's coefficients go from these to the next refresh's step
+            // by step, not at once: the flow through it, inertial until the last moment,
+            // would otherwise stop within one internal step at the refresh that closes it,
+            // and the radiated pressure (the flow's derivative) would click. Only while the
+            // junction narrows (β falls), so the compliances held to the stability bound for
+            // this refresh's β stay within it.
+            self.closing_dalpha = 0.0;
+            self.closing_dbeta = 0.0;
+            let jc = self.constriction_junction;
+            if self.refreshes_left > 0 && (1..=n).contains(&jc) {
+                let next = |r: &Ramp<{ MAX_ORAL + 1 }>| r.cur[jc] + r.inc[jc];
+                let y = self.oral_y.cur[jc] + self.oral_y.inc[jc];
+                let (ro, ko) = (next(&self.oral_r_opening), next(&self.oral_k_opening));
+                let ydt = y.max(0.0) * dt;
+                let na = 1.0 / (sc.loss + (1.0 / (ro * ro) + udc / (ko * ko)) * ydt);
+                let nb = ydt * na;
+                let j = o + jc;
+                if nb < self.net.beta[j] {
+                    let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
+                    self.closing_dalpha = (na - self.net.alpha[j]) * per_step;
+                    self.closing_dbeta = (nb - self.net.beta[j]) * per_step;
+                }
+            }
         }
         self.glottis_adjoining = self.d.trachea_half_inertance + 1.0 / self.oral_y.cur[0];
         let lip = self.d.load.coefficients(self.lip_area.cur, sc.dt);
@@ -1128,6 +1209,11 @@ impl Voice {
         let a_g = self.glottal_area;
         let ug_old = self.net.u[o];
         let un_old = self.net.u[d.layout.nodes()];
+        if self.closing_dbeta != 0.0 {
+            let j = o + self.constriction_junction;
+            self.net.alpha[j] += self.closing_dalpha;
+            self.net.beta[j] = (self.net.beta[j] + self.closing_dbeta).max(0.0);
+        }
         self.net.step_flows(active);
         let net = &mut self.net;
         // Glottis (or an imposed flow).
