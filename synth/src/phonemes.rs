@@ -26,9 +26,12 @@
 //!   each later vowel from one transition before the release of the consonant that precedes
 //!   it, so that the tract is aiming at the next vowel when the consonant lets go (after a
 //!   vowel directly, at the end of its hold).
-//! - `glottis` is `modal` throughout, except `voiceless` for p t k s ʃ f and `h` for \[h\], from
-//!   the consonant's approach onset to the end of its release transition, with
-//!   [`Timing::glottis_transition_s`]. Voiced obstruents (b d g z v) stay `modal`.
+//! - `glottis` is `modal` throughout, except `voiceless` for p t k s ʃ f and `h` for \[h\], to
+//!   the end of the consonant's release transition, with [`Timing::glottis_transition_s`]: from
+//!   its approach onset for fricatives and \[h\], from the start of its hold for the voiceless
+//!   stops p t k (the glottis opens as the closure forms: Löfqvist 1980, "Interarticulator
+//!   programming in stop production", J. Phonetics 8:475–490). Voiced obstruents (b d g z v)
+//!   stay `modal`.
 //! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ over the same span, with
 //!   [`Timing::velum_transition_s`].
 //! - Lung pressure rises from 0 to [`LUNG_PRESSURE_PA`] over the rest, holds, and falls to 0
@@ -157,6 +160,9 @@ pub const INVENTORY: [Phoneme; 28] = [
     consonant("ŋ", Posture(TongueBody, "k_back"), "modal", true),
     consonant("h", Constriction::None, "h", false),
 ];
+
+/// The voiceless stops, whose glottal opening starts with their hold (module doc).
+pub const VOICELESS_STOPS: [&str; 3] = ["p", "t", "k"];
 
 /// The front vowels, beside which \[k\] and \[g\] take `k_front`.
 pub const FRONT_VOWELS: [&str; 4] = ["i", "e", "ɛ", "æ"];
@@ -552,7 +558,15 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         }
         let span_end = slot.hold_end_s + tr;
         if glottal != "modal" {
-            glottis.push((Aim::Posture(glottal), slot.onset_s, span_end));
+            // A voiceless stop opens the glottis as its closure forms, so the vowel is voiced
+            // up to the closure (Löfqvist 1980: glottal abduction peaks near the release); a
+            // fricative's opening spans its approach, so that its noise starts with it.
+            let start_s = if VOICELESS_STOPS.contains(&p.symbol) {
+                slot.hold_start_s
+            } else {
+                slot.onset_s
+            };
+            glottis.push((Aim::Posture(glottal), start_s, span_end));
         }
         if nasal {
             velum.push((Aim::Value(NASAL_PORT_CM2), slot.onset_s, span_end));

@@ -171,17 +171,21 @@ fn front_k_beside_front_vowels_back_k_elsewhere() {
 
 #[test]
 fn voiceless_consonants_open_the_glottis_over_hold_and_transitions() {
-    let s = sc("aka");
-    let k_onset = REST + VOWEL_HOLD;
-    let release_end = k_onset + 2.0 * TRANSITION + CONSONANT_HOLD;
-    assert_spans(
-        &tier(&s, Tier::Glottis),
-        &[
-            ("modal", 0.0, k_onset),
-            ("voiceless", k_onset, release_end),
-            ("modal", release_end, s.duration_s()),
-        ],
-    );
+    // A voiceless stop opens the glottis from its hold (as the closure forms), a fricative
+    // from its approach.
+    let onset = REST + VOWEL_HOLD;
+    let release_end = onset + 2.0 * TRANSITION + CONSONANT_HOLD;
+    for (text, from) in [("aka", onset + TRANSITION), ("asa", onset)] {
+        let s = sc(text);
+        assert_spans(
+            &tier(&s, Tier::Glottis),
+            &[
+                ("modal", 0.0, from),
+                ("voiceless", from, release_end),
+                ("modal", release_end, s.duration_s()),
+            ],
+        );
+    }
     for text in ["aba", "ada", "aga", "aza", "ava", "ama", "ala"] {
         assert_spans(&tier(&sc(text), Tier::Glottis), &[("modal", 0.0, 0.75)]);
     }
