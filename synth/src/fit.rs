@@ -27,7 +27,8 @@
 //!   lips from `a` within 50 ms.
 //! - **Constrictions** from `a`, in every frame of the second half of the hold (150–225 ms after
 //!   the shift starts), the narrowest section open and in range: `s` 0.05–0.15 cm², 1.5–2.5 cm
-//!   behind the lip opening; `sh` 0.1–0.3 cm², 2.5–4 cm behind it, lips protruded 3–5 mm; `l`
+//!   behind the lip opening; `sh` 0.1–0.3 cm², 2.5–4 cm behind it, lips rounded (protruded 3–8 mm, 4–10 mm apart:
+//!   the front cavity of a postalveolar); `l`
 //!   (in the midsagittal area function a lateral is an open constriction) 0.2–0.4 cm² at the
 //!   alveolar ridge; `f` (lip aperture only) 0.1–0.2 cm² at the lips.
 //!
@@ -600,7 +601,10 @@ pub fn specs() -> Result<Vec<Spec>> {
         [0.1, 0.3],
         Some([2.5, 4.0]),
         &[],
-        &[free(Channel::LipProtrusion, 3.0, 5.0)],
+        &[
+            free(Channel::LipProtrusion, 3.0, 8.0),
+            free(Channel::LipAperture, 4.0, 10.0),
+        ],
         hint(
             &[
                 (Ggp, -6.6),
@@ -2276,13 +2280,26 @@ mod tests {
             (goal("a"), goal("ɑ")),
             (Goal::Vowel(a), Goal::Vowel(b)) if a.mean_hz == b.mean_hz
         ));
-        // The seed's [k] recruits only GGP and STY.
-        let k = specs.iter().find(|s| s.name == "k_back").unwrap();
-        let ch: Vec<Channel> = k.channel_sets[0].iter().map(|f| f.channel).collect();
-        assert_eq!(
-            ch,
-            [Channel::Lambda(Muscle::Ggp), Channel::Lambda(Muscle::Sty)]
-        );
+        // The seed's [k] recruits only GGP and STY: only theirs may go below rest, the other
+        // muscles stay at or above it.
+        for name in ["k_back", "k_front"] {
+            let k = specs.iter().find(|s| s.name == name).unwrap();
+            for set in &k.channel_sets {
+                let lambdas: Vec<&Free> = set
+                    .iter()
+                    .filter(|f| matches!(f.channel, Channel::Lambda(_)))
+                    .collect();
+                assert_eq!(lambdas.len(), Muscle::ALL.len(), "{name}");
+                for f in lambdas {
+                    let recruits = matches!(
+                        f.channel,
+                        Channel::Lambda(Muscle::Ggp) | Channel::Lambda(Muscle::Sty)
+                    );
+                    assert_eq!(f.lo < 0.0, recruits, "{name}: {f:?}");
+                    assert!(f.hi >= 0.0, "{name}: {f:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -378,21 +378,22 @@ pub const ARTICULATORY: [Posture; 20] = [
         larynx_height_mm: Some(3.79),
         ..Posture::EMPTY
     },
-    // sh: from a: narrowest 0.110–0.254 cm², 3.52–3.53 cm behind the lips, at the hard palate,
+    // sh: from a: narrowest 0.145–0.267 cm², 3.52–3.53 cm behind the lips, at the hard palate,
     // open; goals met.
     Posture {
         name: "sh",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
-            Some(-18.40), // GGP
-            Some(-5.44),  // GGA
+            Some(-20.00), // GGP
+            Some(-4.09),  // GGA
             None,         // HYO
             None,         // STY
             None,         // VER
-            Some(-19.17), // SL
-            Some(2.01),   // IL
+            Some(-20.00), // SL
+            Some(1.11),   // IL
         ],
         jaw_rotation_deg: Some(-3.00),
+        lip_aperture_mm: Some(8.12),
         lip_protrusion_mm: Some(3.00),
         ..Posture::EMPTY
     },
