@@ -168,6 +168,22 @@ impl Library {
     }
 }
 
+/// Consonants that share their oral posture with another: voicing is the glottis tier's
+/// (`modal` against `voiceless`) and nasality the velum tier's, so \[b\] and \[m\] are the lips
+/// of \[p\], \[d\] and \[n\] the tip of \[t\], \[g\] and \[ŋ\] the dorsum of \[k\], \[z\] the
+/// channel of \[s\], \[v\] the lips of \[f\]. A score may name a posture by either.
+pub const SHARED_ORAL: [(&str, &str); 9] = [
+    ("b", "p"),
+    ("m", "p"),
+    ("d", "t"),
+    ("n", "t"),
+    ("g_front", "k_front"),
+    ("g_back", "k_back"),
+    ("ŋ", "k_back"),
+    ("z", "s"),
+    ("v", "f"),
+];
+
 impl PostureNames for Library {
     fn len(&self) -> usize {
         self.articulatory.len() + self.glottal.len()
@@ -175,6 +191,22 @@ impl PostureNames for Library {
 
     fn name(&self, id: PostureId) -> Option<&str> {
         self.get(id).map(|p| p.name)
+    }
+
+    /// The posture called `name`, or the one it shares its oral posture with
+    /// ([`SHARED_ORAL`]).
+    fn find(&self, name: &str) -> Option<PostureId> {
+        let exact = |n: &str| {
+            (0..self.len())
+                .map(|i| PostureId(i as u16))
+                .find(|&id| self.name(id) == Some(n))
+        };
+        exact(name).or_else(|| {
+            SHARED_ORAL
+                .iter()
+                .find(|(alias, _)| *alias == name)
+                .and_then(|(_, oral)| exact(oral))
+        })
     }
 }
 
@@ -190,6 +222,7 @@ pub const LIBRARY: Library = Library {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::muscle::Muscle;
 
     #[test]
     fn library_holds_the_inventory_with_unique_names() {
@@ -227,6 +260,15 @@ mod tests {
     }
 
     #[test]
+    fn voiced_and_nasal_consonants_name_the_oral_posture_they_share() {
+        for (alias, oral) in SHARED_ORAL {
+            assert!(LIBRARY.id(oral).is_some(), "{oral}");
+            assert_eq!(LIBRARY.id(alias), LIBRARY.id(oral), "{alias}");
+        }
+        assert_eq!(LIBRARY.id("q"), None);
+    }
+
+    #[test]
     fn postures_know_their_tiers() {
         let a = LIBRARY.get(LIBRARY.id("a").unwrap()).unwrap();
         assert!(a.allowed_on(Tier::Vowel) && !a.allowed_on(Tier::TongueBody));
@@ -234,8 +276,18 @@ mod tests {
         assert!(k.allowed_on(Tier::TongueBody) && !k.allowed_on(Tier::Vowel));
         let modal = LIBRARY.get(LIBRARY.id("modal").unwrap()).unwrap();
         assert!(modal.allowed_on(Tier::Glottis) && !modal.allowed_on(Tier::Lips));
-        // Vowels set every muscle; consonants leave some to the vowel.
+        // Vowels set every muscle. A dorsal stop sets every tongue muscle too, recruiting only
+        // GGP and STY (λ below rest) and withdrawing the others (at or above rest); a lip
+        // consonant leaves the tongue to the vowel.
         assert!(a.delta_lambda_mm.iter().all(Option::is_some));
-        assert!(k.delta_lambda_mm.iter().any(Option::is_none));
+        for m in Muscle::ALL {
+            let d = k.delta_lambda_mm[m.index()].unwrap();
+            match m {
+                Muscle::Ggp | Muscle::Sty => assert!(d < 0.0, "{m:?} {d}"),
+                _ => assert!(d >= 0.0, "{m:?} {d}"),
+            }
+        }
+        let p = LIBRARY.get(LIBRARY.id("p").unwrap()).unwrap();
+        assert!(p.delta_lambda_mm.iter().all(Option::is_none));
     }
 }
