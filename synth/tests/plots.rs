@@ -7,7 +7,7 @@ mod svg;
 
 use std::sync::OnceLock;
 use svg::{Element, all, hex};
-use tractus_core::postures::{LIBRARY, Library, Posture};
+use tractus_core::postures::{LIBRARY, Library};
 use tractus_core::score::{Breakpoint, Contour, Gesture, Score, Target, Tier};
 use tractus_synth::engine::{
     EngineSettings, Rendering, render_observed, rendered_samples, surface_nodes,
@@ -25,30 +25,9 @@ const VELUM_OPEN_S: f32 = 0.45;
 const VELUM_CM2: f32 = 1.0;
 const END_S: f32 = 0.6;
 
-/// The library with a [p] that closes the lips whatever the fitted table says: its aperture
-/// aims 3 mm beyond contact, a virtual target.
+/// The fitted library (its [p] aims beyond lip contact, a virtual target).
 fn library() -> Library {
-    static TABLE: OnceLock<Vec<Posture>> = OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        LIBRARY
-            .articulatory
-            .iter()
-            .map(|p| {
-                if p.name == "p" {
-                    Posture {
-                        lip_aperture_mm: Some(-3.0),
-                        ..*p
-                    }
-                } else {
-                    *p
-                }
-            })
-            .collect()
-    });
-    Library {
-        articulatory: table,
-        glottal: LIBRARY.glottal,
-    }
+    LIBRARY
 }
 
 fn posture(name: &str) -> Target {
