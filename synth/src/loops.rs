@@ -6,8 +6,9 @@
 //! timing of the seed's Table 1 ([`Timing::TABLE_1`]: vowel hold 200 ms, transitions 75 ms,
 //! [k] hold 150 ms, symmetrical toward and from the consonant). The [k] is the back one
 //! (`k_back`) in [ɑkɑ], [uku] and [ikɑ] and the front one (`k_front`) in [iki], as in the seed
-//! (§3.1; §3.3 for [ikɑ], after Houde 1967 and Perkell et al. 1993); both set only GGP and STY,
-//! so the consonant recruits only those two muscles and leaves the rest to the vowel. Where the
+//! (§3.1; §3.3 for [ikɑ], after Houde 1967 and Perkell et al. 1993); both recruit only GGP and
+//! STY (λ below rest) and hold the other tongue muscles at or above rest, so that the vowel's
+//! activation of them is withdrawn for the closure (`tractus fit-postures`). Where the
 //! front end picks a different [k] than the seed, the score is rebuilt with the seed's.
 //!
 //! **Nodes.** Four neighbouring surface nodes of the dorsum in the velar region, the same four
