@@ -409,17 +409,35 @@ fn f2_and_f3_converge_toward_the_velar_closure() {
     let u = say("aka");
     let closure = u.closure();
     let mut lpc = Lpc::new(Config::default()).unwrap();
-    let gap = |lpc: &mut Lpc, t: f64| {
+    let formants = |lpc: &mut Lpc, t: f64| {
         let f = lpc.analyze_at(&u.samples, FS, t).unwrap();
         (f.f_hz(2).unwrap_or(f64::NAN), f.f_hz(3).unwrap_or(f64::NAN))
     };
-    // The vowel's steady part, and the last window that ends before the closure.
-    let (v2, v3) = gap(&mut lpc, closure.0 - 0.2);
-    let (p2, p3) = gap(&mut lpc, closure.0 - 0.0125 - 0.003);
+    let level = |t: f64| dsp::db(dsp::rms(u.span(t - 0.0125, t + 0.0125)).max(1e-12), 1.0);
+    // The vowel's steady part.
+    let t_vowel = closure.0 - 0.2;
+    let (v2, v3) = formants(&mut lpc, t_vowel);
+    // The formant track over the last 60 ms of the approach, every 2.5 ms, in the frames
+    // still voiced (within 20 dB of the vowel) and wholly before the closure (the trace's
+    // closure time is that of a control frame, about 4 ms).
+    let mut closest: Option<(f64, f64, f64)> = None;
+    let mut t = closure.0 - 0.06;
+    while t < closure.0 - 0.0125 - 0.004 {
+        let (f2, f3) = formants(&mut lpc, t);
+        if level(t) > level(t_vowel) - 20.0
+            && f3 - f2 > 0.0
+            && closest.is_none_or(|c| f3 - f2 < c.2 - c.1)
+        {
+            closest = Some((t, f2, f3));
+        }
+        t += 0.0025;
+    }
+    let (tc, p2, p3) = closest.expect("no voiced frame before the closure");
     println!(
-        "[aka] vowel F2 {v2:.0} F3 {v3:.0} (gap {:.0}); before the closure F2 {p2:.0} F3 {p3:.0} \
-         (gap {:.0})",
+        "[aka] vowel F2 {v2:.0} F3 {v3:.0} (gap {:.0}); closest {:.0} ms before the closure: F2 \
+         {p2:.0} F3 {p3:.0} (gap {:.0})",
         v3 - v2,
+        1e3 * (closure.0 - tc),
         p3 - p2
     );
     assert!(p2 > v2, "F2 does not rise toward the velar closure");

@@ -1,9 +1,11 @@
 //! The whole chain, from a gestural score to sound, one control frame after another.
 //!
-//! Each control frame (about 2 ms: [`Voice::control_frame_samples`] audio samples):
+//! Each control frame (about 4 ms: [`Voice::control_frame_samples`] audio samples):
 //! 1. the [`Controller`] turns the score at this time into motor commands and phonation;
 //! 2. the [`Plant`] moves the tongue, jaw, lips, velum and larynx one frame under them and
-//!    measures the tract's [`AreaFunction`](tractus_core::AreaFunction);
+//!    measures the tract's [`AreaFunction`](tractus_core::AreaFunction); the controller and the
+//!    plant run at about [`MECHANICS_STEP_S`], in whole fractions of the frame (two per frame
+//!    by default), and the tract is measured once per frame;
 //! 3. the [`Voice`] ramps toward that area function and phonation over the frame and renders
 //!    its samples.
 //!
@@ -21,8 +23,9 @@ use tractus_core::control::Controller;
 use tractus_core::postures::Library;
 use tractus_core::{Phonation, Plant, PlantError, PlantParams, Score, Speaker};
 
-/// The plant's mechanics step the synthesizer aims at, s: a whole number of control frames
-/// (at least one) near this.
+/// The plant's frame and mechanics step the synthesizer aims at, s: the controller and the
+/// plant step in whole fractions of the control frame near this (one mechanics step per plant
+/// frame, or a whole number of plant frames per mechanics step when frames are shorter).
 pub const MECHANICS_STEP_S: f32 = 0.002;
 
 /// Why a [`Synthesizer`] could not be built.
@@ -54,6 +57,8 @@ pub struct Synthesizer {
     plant: Plant,
     voice: Voice,
     frame: usize,
+    /// Plant frames per control frame.
+    plant_steps: u32,
     pos: usize,
     frames_done: u64,
     score_origin: u64,
@@ -61,9 +66,23 @@ pub struct Synthesizer {
     phonation: Phonation,
 }
 
+/// Plant frames per control frame for a control frame of `frame_s`: the controller and the
+/// plant step at about [`MECHANICS_STEP_S`], the tract is measured and the voice aimed once per
+/// control frame.
+fn plant_steps(frame_s: f32) -> u32 {
+    libm::roundf(frame_s / MECHANICS_STEP_S).max(1.0) as u32
+}
+
+/// The plant's mechanics step for a plant frame of `frame_s`: [`MECHANICS_STEP_S`] rounded to a
+/// whole number of frames.
+fn mechanics_step_s(frame_s: f32) -> f32 {
+    libm::roundf(MECHANICS_STEP_S / frame_s).max(1.0) * frame_s
+}
+
 impl Synthesizer {
     /// A synthesizer for `speaker` with the postures of `library`. The plant's frame is set to
-    /// the voice's control frame (and its mechanics step to two frames), whatever `plant` says.
+    /// the whole fraction of the voice's control frame nearest [`MECHANICS_STEP_S`] (and its
+    /// mechanics step to the nearest whole number of plant frames), whatever `plant` says.
     pub fn new(
         speaker: &Speaker,
         library: Library,
@@ -73,11 +92,13 @@ impl Synthesizer {
         let voice = Voice::new(voice).map_err(SynthesizerError::Voice)?;
         let frame = voice.control_frame_samples();
         let frame_s = frame as f32 / voice.sample_rate_hz() as f32;
+        let plant_steps = plant_steps(frame_s);
+        let plant_frame_s = frame_s / plant_steps as f32;
         let plant = Plant::new(
             speaker,
             PlantParams {
-                frame_s,
-                mechanics_step_s: libm::roundf(MECHANICS_STEP_S / frame_s).max(1.0) * frame_s,
+                frame_s: plant_frame_s,
+                mechanics_step_s: mechanics_step_s(plant_frame_s),
                 ..plant
             },
         )
@@ -88,6 +109,7 @@ impl Synthesizer {
             plant,
             voice,
             frame,
+            plant_steps,
             pos: 0,
             frames_done: 0,
             score_origin: 0,
@@ -183,17 +205,27 @@ impl Synthesizer {
         &self.phonation
     }
 
-    /// Runs the controller and the plant for the next frame and aims the voice at the result.
+    /// Runs the controller and the plant for the next frame (in plant frames of about
+    /// [`MECHANICS_STEP_S`]) and aims the voice at the result.
     fn start_frame<const G: usize, const B: usize>(&mut self, score: &Score<G, B>) {
         let fs = self.voice.sample_rate_hz() as f64;
-        let dt = (self.frame as f64 / fs) as f32;
-        let t_end =
-            ((self.frames_done - self.score_origin + 1) as f64 * self.frame as f64 / fs) as f32;
-        let (cmd, mut phon) = self.controller.frame(score, t_end, dt);
+        let n = self.plant_steps;
+        let step = self.frame as f64 / fs / f64::from(n);
+        let t0 = (self.frames_done - self.score_origin) as f64 * self.frame as f64 / fs;
+        let mut phon = self.phonation;
+        for k in 1..=n {
+            let t_end = (t0 + f64::from(k) * step) as f32;
+            let (cmd, p) = self.controller.frame(score, t_end, step as f32);
+            phon = p;
+            if k == n {
+                self.plant.step(&cmd);
+            } else {
+                self.plant.step_unmeasured(&cmd);
+            }
+        }
         if let Some(f0_hz) = self.f0_override_hz {
             phon = Phonation { f0_hz, ..phon }.clamped();
         }
-        self.plant.step(&cmd);
         self.phonation = phon;
         let af = *self.plant.area_function();
         self.voice.set_target(&af, &phon);
@@ -320,6 +352,33 @@ mod tests {
     }
 
     #[test]
+    fn the_plant_steps_at_about_2_ms_within_a_4_ms_control_frame() {
+        for fs in [16_000, 22_050, 44_100, 48_000] {
+            let s = Synthesizer::new(
+                &Speaker::generic_male(),
+                LIB,
+                VoiceParams {
+                    sample_rate_hz: fs,
+                    ..VoiceParams::default()
+                },
+                PlantParams::default(),
+            )
+            .unwrap();
+            let frame_s = s.frame_samples() as f32 / fs as f32;
+            let plant = s.plant().params();
+            assert!(
+                (frame_s - 0.004).abs() < 0.0001,
+                "{fs} Hz: frame {frame_s} s"
+            );
+            assert!((2.0 * plant.frame_s - frame_s).abs() < 1e-7, "{fs} Hz");
+            assert!(
+                (plant.mechanics_step_s - plant.frame_s).abs() < 1e-7,
+                "{fs} Hz"
+            );
+        }
+    }
+
+    #[test]
     fn any_block_size_gives_the_same_samples() {
         let score = vowel("open", 0.3);
         let whole = render(&mut synth(), &score, 4000);
@@ -399,9 +458,11 @@ mod tests {
         let mut s = synth();
         let frame = s.frame_samples();
         render(&mut s, &score, 800);
+        // The score's contour (130 Hz falling to 110 Hz over 0.3 s) at the frame's time.
+        let f0 = 130.0 - 20.0 * s.score_time_s() as f32 / 0.3;
         assert!(
-            (s.phonation().f0_hz - 126.667).abs() < 1e-3,
-            "{}",
+            (s.phonation().f0_hz - f0).abs() < 1e-3,
+            "{} Hz, the contour gives {f0} Hz",
             s.phonation().f0_hz
         );
         s.set_f0_override(Some(200.0));

@@ -91,10 +91,11 @@ pub struct VoiceParams {
     pub lung_resistance: f32,
     /// Distance at which the radiated pressure is given, cm. Default 100.
     pub listening_distance_cm: f32,
-    /// Samples over which a new target is approached (the control frame). Default 0 = about 2 ms
-    /// (`round(fs / 500)`): fast enough for the quickest articulatory events (a release opens over
-    /// several milliseconds), slow enough that measuring the tract and resampling it each frame
-    /// stays a small part of the cost.
+    /// Samples over which a new target is approached (the control frame). Default 0 = about 4 ms
+    /// (`round(fs / 250)`): fast enough for the quickest articulatory events (a release opens over
+    /// several milliseconds; the shape between frames is interpolated, and a closing
+    /// constriction step by step), slow enough that measuring the tract and resampling it each
+    /// frame stays a small part of the cost.
     pub control_frame_samples: usize,
     /// Seed of the noise generators.
     pub seed: u32,
@@ -187,8 +188,10 @@ pub struct Probe {
 const RUNAWAY_PA: f32 = 1e5;
 
 /// Rate at which geometry-dependent coefficients, glottal amplitude and noise-source
-/// strengths are refreshed, Hz (every 16 samples at 44.1 kHz).
-const REFRESH_RATE_HZ: f64 = 2756.25;
+/// strengths are refreshed, Hz (every 32 samples at 44.1 kHz, 0.73 ms: about 11 times per
+/// period at f0 = 120 Hz, five or six times per 4 ms control frame; a closing constriction's
+/// coefficients are interpolated between refreshes step by step).
+const REFRESH_RATE_HZ: f64 = 1378.125;
 
 /// Rate at which the yielding walls are updated, Hz (every 4 samples at 44.1 kHz). The walls'
 /// coupled resonance is at 203 Hz, so this resolves them well; faster would cost more, slower
@@ -532,7 +535,7 @@ impl VoiceParams {
         let refresh_every = libm::round(fs / REFRESH_RATE_HZ).max(1.0) as usize;
         let wall_every = libm::round(fs / WALL_RATE_HZ).max(1.0) as usize;
         let ramp_samples = if self.control_frame_samples == 0 {
-            libm::round(fs / 500.0).max(1.0) as usize
+            libm::round(fs / 250.0).max(1.0) as usize
         } else {
             self.control_frame_samples.max(1)
         };

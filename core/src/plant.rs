@@ -269,6 +269,8 @@ pub struct Plant {
     fibre_grad: [[f32; 2]; FIBRE_NODE_POOL],
     tract: Tract,
     area: AreaFunction,
+    /// The tongue moved since the grid was last measured ([`Plant::step_unmeasured`]).
+    grid_stale: bool,
     fault: Option<Fault>,
     silenced: bool,
 }
@@ -515,6 +517,7 @@ impl Plant {
             fibre_grad: [[0.0; 2]; FIBRE_NODE_POOL],
             tract: Tract::default(),
             area: AreaFunction::uniform_tube(1, 1.0, 1.0).expect("a valid placeholder"),
+            grid_stale: false,
             fault: None,
             silenced: false,
         };
@@ -549,12 +552,24 @@ impl Plant {
         self.good = self.state;
         self.fault = None;
         self.silenced = false;
+        self.grid_stale = false;
         self.measure();
     }
 
     /// Advances one control frame under `cmd`. Never fails: out-of-range commands are clamped,
     /// non-finite ones ignored (and flagged), a non-finite state is rolled back.
     pub fn step(&mut self, cmd: &MotorCommand) {
+        self.advance(cmd, true);
+    }
+
+    /// [`Plant::step`] without measuring the tract afterwards: the area function stays that of
+    /// the last measured frame (for a caller that needs it only every few frames; the
+    /// mechanics, contact and articulators are the same).
+    pub fn step_unmeasured(&mut self, cmd: &MotorCommand) {
+        self.advance(cmd, false);
+    }
+
+    fn advance(&mut self, cmd: &MotorCommand, measure: bool) {
         let clamped = self.clamp_command(cmd);
         self.state.cmd = clamped;
         let frame = self.params.frame_s;
@@ -576,7 +591,11 @@ impl Plant {
         self.state.time_s += f64::from(frame);
         if self.state_is_finite() {
             self.good = self.state;
-            if self.state.phase == 0 {
+            let moved = self.state.phase == 0 || self.grid_stale;
+            if !measure {
+                self.grid_stale = moved;
+            } else if moved {
+                self.grid_stale = false;
                 self.measure();
             } else {
                 // Between mechanics steps the tongue, and so the grid, has not moved: only the
@@ -1409,6 +1428,39 @@ mod tests {
             },
         );
         assert!(matches!(bad, Err(PlantError::Param { .. })));
+    }
+
+    #[test]
+    fn an_unmeasured_frame_changes_only_when_the_tract_is_measured() {
+        // Two plants under the same commands, one measuring every frame, one every other
+        // frame: the same mechanics, and the same tract whenever the second one measures.
+        let params = PlantParams {
+            frame_s: 0.002,
+            mechanics_step_s: 0.002,
+            ..PlantParams::default()
+        };
+        let sp = Speaker::generic_male();
+        let (mut every, mut other) = (
+            Plant::new(&sp, params).unwrap(),
+            Plant::new(&sp, params).unwrap(),
+        );
+        let mut cmd = MotorCommand::rest(&sp);
+        cmd.delta_lambda_mm[Muscle::Ggp.index()] = -15.0;
+        cmd.jaw_rotation_deg = 6.0;
+        let before = *other.area_function();
+        let mut last = before;
+        for k in 0..100 {
+            every.step(&cmd);
+            if k % 2 == 0 {
+                other.step_unmeasured(&cmd);
+                assert_eq!(*other.area_function(), last, "frame {k}: measured");
+            } else {
+                other.step(&cmd);
+                assert_eq!(other.area_function(), every.area_function(), "frame {k}");
+                last = *other.area_function();
+            }
+        }
+        assert_ne!(last, before, "the tongue moved");
     }
 
     #[test]

@@ -197,7 +197,9 @@ fn every_file_is_written_and_is_well_formed_svg_with_text() {
             .trim_end_matches(" ms")
             .parse()
             .unwrap();
-        assert!((ms - 1000.0 * t).abs() <= 2.0, "{ms} ms for {t} s");
+        // Control frames are round(fs / 250) samples long.
+        let frame_ms = 1000.0 * (22_050.0f32 / 250.0).round() / 22_050.0;
+        assert!((ms - 1000.0 * t).abs() <= frame_ms, "{ms} ms for {t} s");
     }
 }
 

@@ -155,11 +155,11 @@ fn the_trace_has_the_documented_columns_one_row_per_frame() {
         .collect();
     assert!(rows.iter().all(|r| r.len() == head.len()));
     assert!(rows.iter().flatten().all(|v| v.is_finite()));
-    // One row per control frame: the frames cover the WAV, in steps of round(fs/500) samples.
+    // One row per control frame: the frames cover the WAV, in steps of round(fs/250) samples.
     let (fs, x) = samples(&wav);
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let step = t[1] - t[0];
-    let frame = (fs as f64 / 500.0).round() / fs as f64;
+    let frame = (fs as f64 / 250.0).round() / fs as f64;
     assert!(
         (step - frame).abs() < 1e-6,
         "frame {step} s, expected {frame} s"
