@@ -27,7 +27,12 @@ fn uniform_tube_lossless_closed_open_resonates_at_odd_quarter_waves() {
     let f = formants(&res);
     for (n, expected) in [500.0, 1500.0, 2500.0, 3500.0].into_iter().enumerate() {
         let rel = (f[n] - expected).abs() / expected;
-        println!("lossless uniform tube F{} = {:.2} Hz ({:+.3} %)", n + 1, f[n], 100.0 * rel);
+        println!(
+            "lossless uniform tube F{} = {:.2} Hz ({:+.3} %)",
+            n + 1,
+            f[n],
+            100.0 * rel
+        );
         assert!(rel < 0.005, "F{} = {} Hz, expected {expected}", n + 1, f[n]);
     }
 }

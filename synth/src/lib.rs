@@ -16,7 +16,7 @@
 //! - [`realtime`]: the synthesizer inside an audio callback, steered through lock-free queues
 //!   (the sound device behind the `audio` feature);
 //! - [`stft`]: the short-time Fourier transform behind the spectrograms;
-//! - [`loops`]: the loops experiment of the seed, [ɑkɑ] [iki] [uku] [ikɑ], measured;
+//! - [`loops`]: the loops experiment of the seed, \[ɑkɑ\] \[iki\] \[uku\] \[ikɑ\], measured;
 //! - [`plots`]: every plot of a render (midsagittal shapes, node trajectories, the area
 //!   function over time, waveform, spectrogram and formant track) as SVG files.
 

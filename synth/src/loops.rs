@@ -1,22 +1,22 @@
 //! The loops experiment of Perrier, Payan, Perkell et al., *On loops and articulatory
-//! biomechanics* (the seed `001`): tongue-body movements in [ɑkɑ], [iki], [uku] and [ikɑ], and
+//! biomechanics* (the seed `001`): tongue-body movements in \[ɑkɑ\], \[iki\], \[uku\] and \[ikɑ\], and
 //! whether the dorsum loops forward and slides along the palate during the velar closure.
 //!
 //! **Scores.** Each sequence comes from the phoneme front end ([`crate::phonemes`]) with the
 //! timing of the seed's Table 1 ([`Timing::TABLE_1`]: vowel hold 200 ms, transitions 75 ms,
-//! [k] hold 150 ms, symmetrical toward and from the consonant). The [k] is the back one
-//! (`k_back`) in [ɑkɑ], [uku] and [ikɑ] and the front one (`k_front`) in [iki], as in the seed
-//! (§3.1; §3.3 for [ikɑ], after Houde 1967 and Perkell et al. 1993); both recruit only GGP and
+//! \[k\] hold 150 ms, symmetrical toward and from the consonant). The \[k\] is the back one
+//! (`k_back`) in \[ɑkɑ\], \[uku\] and \[ikɑ\] and the front one (`k_front`) in \[iki\], as in the seed
+//! (§3.1; §3.3 for \[ikɑ\], after Houde 1967 and Perkell et al. 1993); both recruit only GGP and
 //! STY (λ below rest) and hold the other tongue muscles at or above rest, so that the vowel's
 //! activation of them is withdrawn for the closure (`tractus fit-postures`). Where the
-//! front end picks a different [k] than the seed, the score is rebuilt with the seed's.
+//! front end picks a different \[k\] than the seed, the score is rebuilt with the seed's.
 //!
 //! **Nodes.** Four neighbouring surface nodes of the dorsum in the velar region, the same four
 //! in every sequence as in the seed's Figures 3–6: centred on the nodes that touch the wall in
-//! the middle of the [ɑkɑ] closure ([`dorsal_nodes`]), or, when nothing touches, on the surface
+//! the middle of the \[ɑkɑ\] closure ([`dorsal_nodes`]), or, when nothing touches, on the surface
 //! node nearest the posterior end of the hard palate at rest.
 //!
-//! **Measures** ([`measure`]), over the window from 100 ms before the [k] gesture's onset to
+//! **Measures** ([`measure`]), over the window from 100 ms before the \[k\] gesture's onset to
 //! the end of the second vowel's hold, per node:
 //! - *direction*: the signed area (mm²) enclosed by the node's path closed by the chord from
 //!   its end to its start, by the shoelace formula in the Tractus frame (x toward the lips, y
@@ -72,7 +72,7 @@ pub const DEFAULT_FRICTION_ARG: &str = "0.3";
 /// How many dorsal nodes are followed.
 pub const NODES: usize = 4;
 
-/// Time before the [k] gesture's onset from which the paths are measured, s.
+/// Time before the \[k\] gesture's onset from which the paths are measured, s.
 pub const LEAD_S: f32 = 0.1;
 
 /// One sequence of the experiment.
@@ -82,7 +82,7 @@ pub struct Sequence {
     pub name: &'static str,
     /// The phoneme text.
     pub text: &'static str,
-    /// The seed's [k] for it.
+    /// The seed's \[k\] for it.
     pub k: &'static str,
     /// The seed's sliding during closure, mm (positive forward), where it gives one.
     pub seed_sliding_mm: Option<f64>,
@@ -133,8 +133,8 @@ pub fn sequence(name: &str) -> Option<&'static Sequence> {
     SEQUENCES.iter().find(|s| s.name == name)
 }
 
-/// The score of `seq`: the front end's, with the seed's [k] on the `tongue_body` tier. Also
-/// returns the [k] gesture's start and end, s.
+/// The score of `seq`: the front end's, with the seed's \[k\] on the `tongue_body` tier. Also
+/// returns the \[k\] gesture's start and end, s.
 pub fn score(seq: &Sequence, lib: &Library) -> Result<(Box<HostScore>, f32, f32)> {
     let front = phonemes::score_with(seq.text, &Timing::TABLE_1, lib)?;
     let k = lib.find(seq.k).ok_or_else(|| {
@@ -190,7 +190,7 @@ pub struct Run {
     pub contact: Vec<[bool; ROWS]>,
     /// Whether the area function is closed somewhere, per frame.
     pub closed: Vec<bool>,
-    /// The [k] gesture's start and end, s.
+    /// The \[k\] gesture's start and end, s.
     pub k_s: (f32, f32),
     /// The score's end, s.
     pub end_s: f32,
@@ -571,7 +571,7 @@ pub fn node_table(measures: &[Measure]) -> String {
 /// The whole experiment at one friction: every sequence run and measured on the same nodes.
 #[derive(Clone, Debug)]
 pub struct Experiment {
-    /// The dorsal nodes followed ([`dorsal_nodes`] of the [ɑkɑ] run).
+    /// The dorsal nodes followed ([`dorsal_nodes`] of the \[ɑkɑ\] run).
     pub nodes: [usize; NODES],
     /// The runs, in [`SEQUENCES`] order.
     pub runs: Vec<Run>,

@@ -1,6 +1,6 @@
 //! `tractus loops [--out DIR] [--friction [COEF]] [--detail]`: the loops experiment of the seed
-//! ([`crate::loops`]): [ɑkɑ], [iki], [uku] and [ikɑ] with Table 1's timing, the back [k] in
-//! [ɑ] and [u] contexts and in [ikɑ], the front [k] in [iki].
+//! ([`crate::loops`]): \[ɑkɑ\], \[iki\], \[uku\] and \[ikɑ\] with Table 1's timing, the back \[k\] in
+//! \[ɑ\] and \[u\] contexts and in \[ikɑ\], the front \[k\] in \[iki\].
 //!
 //! Prints one line per sequence: the dorsal nodes followed, the friction, how many of the four
 //! loop forward and backward, the widest loop (mm), the sliding along the palate during contact
@@ -9,7 +9,7 @@
 //! adds a line per node. `--out` writes one SVG per sequence (`<seq>.svg`, or
 //! `<seq>_friction.svg` with friction) of the four nodes' paths under the palate and velum,
 //! anterior to the left. `--friction` turns on Coulomb friction along the walls (coefficient
-//! [`DEFAULT_FRICTION`](crate::loops::DEFAULT_FRICTION) unless given) and also runs without
+//! [`DEFAULT_FRICTION`] unless given) and also runs without
 //! it, printing both tables and how much the loops shrink.
 
 use crate::error::Result;
