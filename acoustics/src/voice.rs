@@ -927,6 +927,11 @@ impl Voice {
         } else {
             self.ramp_left = ps;
             self.refreshes_left = steps;
+            // The frame's refreshes start with it, so its ramp ends within it and each
+            // interval between refreshes ends where the next refresh takes it up (a closing
+            // constriction, interpolated step by step toward the next refresh, would otherwise
+            // jump when a new frame re-aims the ramp in the middle of an interval).
+            self.refresh_countdown = 0;
         }
     }
 
