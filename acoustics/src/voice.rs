@@ -184,6 +184,10 @@ pub struct Probe {
     pub dc_flow_cm3_s: f32,
 }
 
+/// Smallest mean area of the oral node the velopharyngeal port opens into, cm²: where the
+/// tract is closed at the velum, the port opens behind the closure instead.
+const PORT_NODE_MIN_AREA_CM2: f32 = 0.05;
+
 /// Largest output magnitude accepted before the guard trips, Pa (a 194 dB sound).
 const RUNAWAY_PA: f32 = 1e5;
 
@@ -892,8 +896,18 @@ impl Voice {
         let offset = libm::roundf(self.params.frication_offset_cm / dx) as usize;
         self.pending.constriction_junction = jc;
         self.pending.frication_junction = (jc + offset).min(n);
-        let port = (self.params.nasal.port_from_glottis_cm / dx) as usize;
-        self.pending.port_node = port.min(n - 1);
+        // The port opens at the velum; where the tongue closes the tract there (a dorsal
+        // closure on the velum), it opens into the first open node behind the closure, the
+        // pharynx: a node inside the closure has almost no volume, and flow from the nasal
+        // branch into it would have nowhere to go.
+        let mut port = ((self.params.nasal.port_from_glottis_cm / dx) as usize).min(n - 1);
+        let c = self.params.air.sound_speed_cm_s as f32;
+        let rho_c2 = d.rho * c * c;
+        let open = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_MIN_AREA_CM2;
+        if let Some(k) = (0..=port).rev().find(|&k| open(k)) {
+            port = k;
+        }
+        self.pending.port_node = port;
         let lip_area = tract.areas_cm2()[tract.len() - 1];
 
         let steps = d.ramp_refreshes;
