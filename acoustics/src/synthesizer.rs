@@ -212,17 +212,14 @@ impl Synthesizer {
         let n = self.plant_steps;
         let step = self.frame as f64 / fs / f64::from(n);
         let t0 = (self.frames_done - self.score_origin) as f64 * self.frame as f64 / fs;
-        let mut phon = self.phonation;
-        for k in 1..=n {
-            let t_end = (t0 + f64::from(k) * step) as f32;
-            let (cmd, p) = self.controller.frame(score, t_end, step as f32);
-            phon = p;
-            if k == n {
-                self.plant.step(&cmd);
-            } else {
-                self.plant.step_unmeasured(&cmd);
-            }
+        let t_end = |k: u32| (t0 + f64::from(k) * step) as f32;
+        for k in 1..n {
+            let (cmd, _) = self.controller.frame(score, t_end(k), step as f32);
+            self.plant.step_unmeasured(&cmd);
         }
+        // The frame's last plant step measures the tract; its phonation is the frame's.
+        let (cmd, mut phon) = self.controller.frame(score, t_end(n), step as f32);
+        self.plant.step(&cmd);
         if let Some(f0_hz) = self.f0_override_hz {
             phon = Phonation { f0_hz, ..phon }.clamped();
         }

@@ -1083,11 +1083,12 @@ impl Voice {
             let jc = self.constriction_junction;
             if self.refreshes_left > 0 && (1..=n).contains(&jc) {
                 let next = |r: &Ramp<{ MAX_ORAL + 1 }>| r.cur[jc] + r.inc[jc];
-                let y = self.oral_y.cur[jc] + self.oral_y.inc[jc];
                 let (ro, ko) = (next(&self.oral_r_opening), next(&self.oral_k_opening));
-                let ydt = y.max(0.0) * dt;
-                let na = 1.0 / (sc.loss + (1.0 / (ro * ro) + udc / (ko * ko)) * ydt);
-                let nb = ydt * na;
+                let (na, nb) = tube::junction_coefficients(
+                    next(&self.oral_y).max(0.0),
+                    1.0 / (ro * ro) + udc / (ko * ko),
+                    &sc,
+                );
                 let j = o + jc;
                 if nb < self.net.beta[j] {
                     let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;

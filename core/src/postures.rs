@@ -196,17 +196,12 @@ impl PostureNames for Library {
     /// The posture called `name`, or the one it shares its oral posture with
     /// ([`SHARED_ORAL`]).
     fn find(&self, name: &str) -> Option<PostureId> {
-        let exact = |n: &str| {
-            (0..self.len())
-                .map(|i| PostureId(i as u16))
-                .find(|&id| self.name(id) == Some(n))
-        };
-        exact(name).or_else(|| {
-            SHARED_ORAL
-                .iter()
-                .find(|(alias, _)| *alias == name)
-                .and_then(|(_, oral)| exact(oral))
-        })
+        let exact = |n: &str| self.iter().position(|p| p.name == n);
+        let index = exact(name).or_else(|| {
+            let &(_, oral) = SHARED_ORAL.iter().find(|(alias, _)| *alias == name)?;
+            exact(oral)
+        })?;
+        Some(PostureId(index as u16))
     }
 }
 

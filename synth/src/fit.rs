@@ -314,6 +314,20 @@ fn free(channel: Channel, lo: f32, hi: f32) -> Free {
     Free { channel, lo, hi }
 }
 
+/// An articulator channel over the plant's whole command range ([`ArticulatorParams`]).
+fn whole(channel: Channel) -> Free {
+    let r = ArticulatorParams::default();
+    let [lo, hi] = match channel {
+        Channel::Lambda(m) => return lam(m),
+        Channel::Jaw => r.jaw_rotation_deg,
+        Channel::JawTranslation => r.jaw_translation_mm,
+        Channel::LipAperture => r.lip_aperture_mm,
+        Channel::LipProtrusion => r.lip_protrusion_mm,
+        Channel::Larynx => r.larynx_height_mm,
+    };
+    free(channel, lo, hi)
+}
+
 /// The men's F1–F3 means and SDs of one vowel (IPA) in the Hillenbrand table.
 pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
     let path = "synth/data/vowels_hillenbrand_1995.csv";
@@ -372,26 +386,14 @@ pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
 fn vowel_channels() -> Vec<Free> {
     let r = ArticulatorParams::default();
     let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
-    v.push(free(
-        Channel::Jaw,
-        r.jaw_rotation_deg[0],
-        r.jaw_rotation_deg[1],
-    ));
+    v.push(whole(Channel::Jaw));
     v.push(free(
         Channel::LipAperture,
         2.0,
         25.0_f32.min(r.lip_aperture_mm[1]),
     ));
-    v.push(free(
-        Channel::LipProtrusion,
-        r.lip_protrusion_mm[0],
-        r.lip_protrusion_mm[1],
-    ));
-    v.push(free(
-        Channel::Larynx,
-        r.larynx_height_mm[0],
-        r.larynx_height_mm[1],
-    ));
+    v.push(whole(Channel::LipProtrusion));
+    v.push(whole(Channel::Larynx));
     v
 }
 
@@ -406,29 +408,12 @@ fn tip_channels(extra: &[Free]) -> Vec<Vec<Free>> {
     let mut b = vec![lam(Muscle::Ggp)];
     b.extend_from_slice(&a);
     let mut c = b.clone();
-    let r = ArticulatorParams::default();
-    c.push(free(
-        Channel::Jaw,
-        r.jaw_rotation_deg[0],
-        r.jaw_rotation_deg[1],
-    ));
+    c.push(whole(Channel::Jaw));
     let mut d: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
     d.extend_from_slice(extra);
-    d.push(free(
-        Channel::Jaw,
-        r.jaw_rotation_deg[0],
-        r.jaw_rotation_deg[1],
-    ));
-    d.push(free(
-        Channel::JawTranslation,
-        r.jaw_translation_mm[0],
-        r.jaw_translation_mm[1],
-    ));
-    d.push(free(
-        Channel::Larynx,
-        r.larynx_height_mm[0],
-        r.larynx_height_mm[1],
-    ));
+    d.push(whole(Channel::Jaw));
+    d.push(whole(Channel::JawTranslation));
+    d.push(whole(Channel::Larynx));
     vec![a, b, c, d]
 }
 
@@ -446,17 +431,8 @@ fn dorsal_channels() -> Vec<Vec<Free>> {
         });
     }
     let mut b = a.clone();
-    let r = ArticulatorParams::default();
-    b.push(free(
-        Channel::Jaw,
-        r.jaw_rotation_deg[0],
-        r.jaw_rotation_deg[1],
-    ));
-    b.push(free(
-        Channel::Larynx,
-        r.larynx_height_mm[0],
-        r.larynx_height_mm[1],
-    ));
+    b.push(whole(Channel::Jaw));
+    b.push(whole(Channel::Larynx));
     vec![a, b]
 }
 

@@ -66,6 +66,9 @@ pub enum Kind {
         glottis: &'static str,
         /// Whether the velum opens for it.
         nasal: bool,
+        /// Whether it closes the oral tract (p b m t d n k g ŋ): a voiceless stop opens the
+        /// glottis from its hold, a fricative from its approach (module doc).
+        stop: bool,
     },
 }
 
@@ -109,11 +112,32 @@ const fn vowel(symbol: &'static str) -> Phoneme {
     }
 }
 
+/// A consonant that narrows the oral tract (or, \[h\], leaves it open).
 const fn consonant(
     symbol: &'static str,
     constriction: Constriction,
     glottis: &'static str,
     nasal: bool,
+) -> Phoneme {
+    made(symbol, constriction, glottis, nasal, false)
+}
+
+/// A consonant that closes the oral tract.
+const fn stop(
+    symbol: &'static str,
+    constriction: Constriction,
+    glottis: &'static str,
+    nasal: bool,
+) -> Phoneme {
+    made(symbol, constriction, glottis, nasal, true)
+}
+
+const fn made(
+    symbol: &'static str,
+    constriction: Constriction,
+    glottis: &'static str,
+    nasal: bool,
+    stop: bool,
 ) -> Phoneme {
     Phoneme {
         symbol,
@@ -121,6 +145,7 @@ const fn consonant(
             constriction,
             glottis,
             nasal,
+            stop,
         },
         length: 0,
     }
@@ -143,26 +168,23 @@ pub const INVENTORY: [Phoneme; 28] = [
     vowel("ʊ"),
     vowel("ʌ"),
     vowel("ə"),
-    consonant("p", Posture(Lips, "p"), "voiceless", false),
-    consonant("b", Posture(Lips, "p"), "modal", false),
-    consonant("m", Posture(Lips, "p"), "modal", true),
+    stop("p", Posture(Lips, "p"), "voiceless", false),
+    stop("b", Posture(Lips, "p"), "modal", false),
+    stop("m", Posture(Lips, "p"), "modal", true),
     consonant("f", Posture(Lips, "f"), "voiceless", false),
     consonant("v", Posture(Lips, "f"), "modal", false),
-    consonant("t", Posture(TongueTip, "t"), "voiceless", false),
-    consonant("d", Posture(TongueTip, "t"), "modal", false),
-    consonant("n", Posture(TongueTip, "t"), "modal", true),
+    stop("t", Posture(TongueTip, "t"), "voiceless", false),
+    stop("d", Posture(TongueTip, "t"), "modal", false),
+    stop("n", Posture(TongueTip, "t"), "modal", true),
     consonant("s", Posture(TongueTip, "s"), "voiceless", false),
     consonant("z", Posture(TongueTip, "s"), "modal", false),
     consonant("ʃ", Posture(TongueTip, "sh"), "voiceless", false),
     consonant("l", Posture(TongueTip, "l"), "modal", false),
-    consonant("k", Velar, "voiceless", false),
-    consonant("g", Velar, "modal", false),
-    consonant("ŋ", Posture(TongueBody, "k_back"), "modal", true),
+    stop("k", Velar, "voiceless", false),
+    stop("g", Velar, "modal", false),
+    stop("ŋ", Posture(TongueBody, "k_back"), "modal", true),
     consonant("h", Constriction::None, "h", false),
 ];
-
-/// The voiceless stops, whose glottal opening starts with their hold (module doc).
-pub const VOICELESS_STOPS: [&str; 3] = ["p", "t", "k"];
 
 /// The front vowels, beside which \[k\] and \[g\] take `k_front`.
 pub const FRONT_VOWELS: [&str; 4] = ["i", "e", "ɛ", "æ"];
@@ -530,6 +552,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             constriction,
             glottis: glottal,
             nasal,
+            stop,
         } = p.kind
         else {
             continue;
@@ -561,7 +584,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             // A voiceless stop opens the glottis as its closure forms, so the vowel is voiced
             // up to the closure (Löfqvist 1980: glottal abduction peaks near the release); a
             // fricative's opening spans its approach, so that its noise starts with it.
-            let start_s = if VOICELESS_STOPS.contains(&p.symbol) {
+            let start_s = if stop {
                 slot.hold_start_s
             } else {
                 slot.onset_s

@@ -2,31 +2,7 @@ use super::*;
 use tractus_core::PostureId;
 
 /// The posture inventory of the phoneme front end, plus the glottal settings.
-const NAMES: &[&str] = &[
-    "i",
-    "e",
-    "ɛ",
-    "æ",
-    "a",
-    "ɑ",
-    "ɔ",
-    "o",
-    "u",
-    "ʊ",
-    "ʌ",
-    "ə",
-    "k_front",
-    "k_back",
-    "t",
-    "s",
-    "sh",
-    "l",
-    "p",
-    "f",
-    "modal",
-    "voiceless",
-    "h",
-];
+const NAMES: &[&str] = &crate::phonemes::POSTURE_NAMES;
 
 fn id(name: &str) -> Target {
     Target::Posture(PostureId(

@@ -6,28 +6,4 @@
 #![allow(dead_code)]
 
 /// The names, posture `i` being `NAMES[i]`.
-pub const NAMES: &[&str] = &[
-    "i",
-    "e",
-    "ɛ",
-    "æ",
-    "a",
-    "ɑ",
-    "ɔ",
-    "o",
-    "u",
-    "ʊ",
-    "ʌ",
-    "ə",
-    "k_front",
-    "k_back",
-    "t",
-    "s",
-    "sh",
-    "l",
-    "p",
-    "f",
-    "modal",
-    "voiceless",
-    "h",
-];
+pub const NAMES: &[&str] = &tractus_synth::phonemes::POSTURE_NAMES;
