@@ -287,8 +287,49 @@ fn arb_phonation() -> impl Strategy<Value = Phonation> {
         })
 }
 
+/// The voice runs its sample loop compiled for AVX2 where the CPU has it, and the portable
+/// build elsewhere; the default is the best the CPU has.
+#[test]
+fn the_avx2_loop_is_used_where_the_cpu_has_it() {
+    let mut v = voice();
+    #[cfg(target_arch = "x86_64")]
+    let has = std::arch::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let has = false;
+    assert_eq!(v.avx2(), has);
+    assert!(!v.set_avx2(false) && !v.avx2());
+    assert_eq!(v.set_avx2(true), has);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The AVX2 and the portable sample loops give the same samples to the bit, for any
+    /// sequence of shapes (closures, nasal ports) and phonations at every sample rate.
+    #[test]
+    fn the_avx2_and_portable_loops_agree_to_the_bit(
+        seq in prop::collection::vec((arb_tract(), arb_phonation()), 2..5),
+        rate in prop::sample::select(vec![16_000u32, 22_050, 44_100, 48_000]),
+    ) {
+        let params = VoiceParams { sample_rate_hz: rate, ..VoiceParams::default() };
+        let mut wide = Voice::new(params).unwrap();
+        let mut portable = Voice::new(params).unwrap();
+        portable.set_avx2(false);
+        let frame = wide.control_frame_samples();
+        let (mut a, mut b) = (vec![0.0f32; frame], vec![0.0f32; frame]);
+        let per = (0.03 * rate as f32) as usize / frame;
+        for (af, ph) in &seq {
+            for _ in 0..per {
+                wide.set_target(af, ph);
+                portable.set_target(af, ph);
+                wide.process(&mut a);
+                portable.process(&mut b);
+                for (x, y) in a.iter().zip(&b) {
+                    prop_assert_eq!(x.to_bits(), y.to_bits());
+                }
+            }
+        }
+    }
 
     /// Any sequence of valid shapes and phonations, changed abruptly every 20 ms, gives finite,
     /// bounded output at every supported sample rate and grid (tracts shorter than the grid's

@@ -273,6 +273,24 @@ impl FlowConstants {
         }
     }
 
+    /// The flow equation's coefficients for a glottal area (cm²), the inertance of the
+    /// adjoining half-sections (g/cm⁴) and the step (s): what stays fixed while the area does,
+    /// over the internal steps of one audio sample.
+    #[inline]
+    pub fn at_area(&self, area_cm2: f32, adjoining_inertance: f32, dt_s: f32) -> GlottalFlow {
+        if area_cm2 <= CLOSED_AREA_CM2 {
+            return GlottalFlow::CLOSED;
+        }
+        let inv_a = 1.0 / area_cm2;
+        let inv_a2 = inv_a * inv_a;
+        let l_over_dt = (self.rho_d * inv_a + adjoining_inertance) / dt_s;
+        GlottalFlow {
+            l_over_dt,
+            linear: l_over_dt + self.viscous * inv_a2 * inv_a,
+            kinetic: self.kinetic * inv_a2,
+        }
+    }
+
     /// One semi-implicit step of the glottal flow: the new flow (cm³/s) given the previous
     /// flow, the glottal area (cm²), the pressure drop including any series source (dyn/cm²),
     /// the inertance of the adjoining half-sections (g/cm⁴) and the step (s).
@@ -285,14 +303,38 @@ impl FlowConstants {
         adjoining_inertance: f32,
         dt_s: f32,
     ) -> f32 {
-        if area_cm2 <= CLOSED_AREA_CM2 {
+        self.at_area(area_cm2, adjoining_inertance, dt_s)
+            .step(flow, drop_dyn_cm2)
+    }
+}
+
+/// The glottal flow equation at one area ([`FlowConstants::at_area`]):
+/// `(L/Δt)(U⁺ − U) = ΔP − (R_v + k|U|) U⁺`, semi-implicit in the resistances.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlottalFlow {
+    /// `L/Δt`, g/(s·cm⁴).
+    l_over_dt: f32,
+    /// `L/Δt + R_v`, g/(s·cm⁴).
+    linear: f32,
+    /// `k_c ρ / (2A²)`, g/cm⁷.
+    kinetic: f32,
+}
+
+impl GlottalFlow {
+    /// A closed glottis: no flow, whatever the drop.
+    pub const CLOSED: GlottalFlow = GlottalFlow {
+        l_over_dt: 0.0,
+        linear: 1.0,
+        kinetic: 0.0,
+    };
+
+    /// The new flow (cm³/s) from the previous one and the pressure drop (dyn/cm²).
+    #[inline]
+    pub fn step(&self, flow: f32, drop_dyn_cm2: f32) -> f32 {
+        if self.l_over_dt == 0.0 {
             return 0.0;
         }
-        let inv_a = 1.0 / area_cm2;
-        let inv_a2 = inv_a * inv_a;
-        let l_over_dt = (self.rho_d * inv_a + adjoining_inertance) / dt_s;
-        let r = self.viscous * inv_a2 * inv_a + self.kinetic * flow.abs() * inv_a2;
-        (l_over_dt * flow + drop_dyn_cm2) / (l_over_dt + r)
+        (self.l_over_dt * flow + drop_dyn_cm2) / (self.linear + self.kinetic * flow.abs())
     }
 }
 

@@ -21,7 +21,12 @@
 //! - [`complex`]: complex arithmetic for the frequency-domain models.
 
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
-#![forbid(unsafe_code)]
+// Unsafe code in one place only: the tube's sweeps written in x86-64's vector lanes (`tube`'s
+// `lanes!`: unaligned loads and stores inside slices whose lengths are checked, and the calls
+// into code compiled for SSE2, which every x86-64 has, or for AVX2, made only where the CPU was
+// found to have it: `voice::Voice::set_avx2`). Every such item says why it is sound; elsewhere
+// the lint forbids it.
+#![deny(unsafe_code)]
 
 pub mod complex;
 pub mod constants;

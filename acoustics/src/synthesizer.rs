@@ -236,21 +236,24 @@ impl Synthesizer {
         score: &Score<G, B>,
         out: &mut [f32],
     ) {
-        for y in out.iter_mut() {
+        let mut rest = out;
+        while !rest.is_empty() {
             if self.pos == 0 {
                 self.start_frame(score);
             }
-            *y = if self.plant.silenced() {
+            // The rest of this control frame, or of the block.
+            let n = (self.frame - self.pos).min(rest.len());
+            let (run, after) = rest.split_at_mut(n);
+            self.voice.process(run);
+            if self.plant.silenced() {
                 // The plant's guard tripped this frame: the voice is held silent.
-                let _ = self.voice.tick();
-                0.0
-            } else {
-                self.voice.tick()
-            };
-            self.pos += 1;
+                run.fill(0.0);
+            }
+            self.pos += n;
             if self.pos == self.frame {
                 self.pos = 0;
             }
+            rest = after;
         }
     }
 

@@ -38,6 +38,17 @@
 //! tube therefore runs at an internal rate of an integer multiple of the audio rate. Walls are
 //! updated at a sub-rate; they are slow (their resonances lie below 1 kHz).
 //!
+//! **DC flow.** The uniform viscous/thermal loss grows as `sqrt(f)` and vanishes for steady
+//! flow, so the steady (DC) flow `U_dc` of the series path (lungs to lips) must not feel it:
+//! in the lossy line `U⁺ = α(U + (loss − 1) U_dc) + β ΔP`. Rather than carry that constant in
+//! every junction's update, the state is kept in shifted variables: `v = U − U_dc` on the series
+//! path and `P̃_k = P_k + S_k`, with `S_k` the sum of the steady drops `R_j U_dc` of the
+//! junctions upstream of node `k` (`R_j` the junction's resistance, so that
+//! `α loss + β R = 1`). Substituting, `v⁺ = α v + β ΔP̃` and `P̃⁺ = P̃ + (Δt/C)(v_k − v_{k+1})
+//! − w`: the interior update is homogeneous, exactly. [`Network::set_dc_flow`] re-expresses the
+//! state whenever `U_dc` or the resistances change; [`Network::pressure`] and
+//! [`Network::flow`] give the physical values.
+//!
 //! Units: cgs (cm, g, s; dyn/cm² = 0.1 Pa; cm³/s).
 
 use crate::constants::{Air, SondhiSchroeter};
@@ -289,10 +300,12 @@ impl StepConstants {
 pub struct Network {
     /// Where the chains are.
     pub layout: Layout,
-    /// Node pressures, dyn/cm² (one spare inert node at the end, so that a loop over whole
-    /// groups of junctions may read one node beyond the last).
+    /// Node pressures in the shifted variables of the module doc, `P̃ = P + S`, dyn/cm² (one
+    /// spare inert node at the end, so that a loop over whole groups of junctions may read one
+    /// node beyond the last); [`Network::pressure`] gives the physical one.
     pub p: [f32; MAX_NODES + 1],
-    /// Junction flows, cm³/s.
+    /// Junction flows in the shifted variables, `U − U_dc` on the series path, cm³/s;
+    /// [`Network::flow`] gives the physical one.
     pub u: [f32; MAX_JUNCTIONS],
     /// Wall state `w = Δt·v` per node, where `v = U_w / C` is the wall flow over the node's
     /// compliance: the pressure (dyn/cm²) the wall takes from the node per internal step.
@@ -307,12 +320,12 @@ pub struct Network {
     pub alpha: [f32; MAX_JUNCTIONS],
     /// Junction pressure gain `β`, cm⁴·s/g.
     pub beta: [f32; MAX_JUNCTIONS],
-    /// Flow added back per junction before the losses act, cm³/s: `(loss − 1)·U_dc` on the
-    /// series path of trachea and oral tract (junctions `1..=lips`), where the DC flow `U_dc`
-    /// runs, so that the uniform viscous/thermal loss, which vanishes for steady flow, spares it;
-    /// zero in the nasal branch, which is not on that path. Set by
-    /// [`Network::set_dc_compensation`].
-    pub dc_compensation: [f32; MAX_JUNCTIONS],
+    /// `S_k`, dyn/cm²: the shifted pressure `p[k]` minus the physical one (see the module doc);
+    /// zero in the nasal branch.
+    pub offset: [f32; MAX_NODES + 1],
+    /// `U_dc`, cm³/s: the physical flow minus the shifted `u[j]` on the series path, junctions
+    /// `1..=lips`.
+    pub dc_flow: f32,
 }
 
 impl Network {
@@ -336,21 +349,67 @@ impl Network {
             c: [0.0; MAX_NODES],
             alpha: [0.0; MAX_JUNCTIONS],
             beta: [0.0; MAX_JUNCTIONS],
-            dc_compensation: [0.0; MAX_JUNCTIONS],
+            offset: [0.0; MAX_NODES + 1],
+            dc_flow: 0.0,
         }
     }
 
-    /// Sets the DC compensation `(loss − 1)·U_dc` (cm³/s) of the series path, junctions
-    /// `1..=lips`; the nasal branch has none.
+    /// Sets the DC flow `U_dc` (cm³/s) of the series path and the resistances `R_j`
+    /// (g/(s·cm⁴), `resistance[j]` for junctions `1..=lips`; the glottis, whose flow the
+    /// caller computes, takes no steady drop in the shifted variables) that its steady drops
+    /// `R_j U_dc` go with, and re-expresses the state in the new shifted variables: the
+    /// physical pressures and flows do not change.
+    pub fn set_dc_flow(&mut self, flow_cm3_s: f32, resistance: &[f32]) {
+        let lips = self.layout.lips();
+        let (p, offset, r) = (
+            &mut self.p[1..=lips],
+            &mut self.offset[1..=lips],
+            &resistance[1..=lips],
+        );
+        let mut s = 0.0;
+        for (k, ((p, offset), &r)) in (1..).zip(p.iter_mut().zip(offset.iter_mut()).zip(r)) {
+            if k != ORAL_START {
+                s += r * flow_cm3_s;
+            }
+            *p += s - *offset;
+            *offset = s;
+        }
+        let dv = self.dc_flow - flow_cm3_s;
+        for u in &mut self.u[1..=lips] {
+            *u += dv;
+        }
+        self.dc_flow = flow_cm3_s;
+    }
+
+    /// The physical pressure at node `k`, dyn/cm².
     #[inline]
-    pub fn set_dc_compensation(&mut self, flow_cm3_s: f32) {
-        self.dc_compensation[1..=self.layout.lips()].fill(flow_cm3_s);
+    pub fn pressure(&self, k: usize) -> f32 {
+        self.p[k] - self.offset[k]
+    }
+
+    /// The physical flow through junction `j`, cm³/s.
+    #[inline]
+    pub fn flow(&self, j: usize) -> f32 {
+        self.u[j] + self.dc_shift(j)
+    }
+
+    /// `U_dc` on the series path (junctions `1..=lips`), zero elsewhere: the physical flow
+    /// through junction `j` minus `u[j]`.
+    #[inline]
+    pub fn dc_shift(&self, j: usize) -> f32 {
+        if j >= 1 && j <= self.layout.lips() {
+            self.dc_flow
+        } else {
+            0.0
+        }
     }
 
     /// Zeroes the acoustic and wall state, keeping the coefficients.
     pub fn reset_state(&mut self) {
         self.p = [0.0; MAX_NODES + 1];
         self.u = [0.0; MAX_JUNCTIONS];
+        self.offset = [0.0; MAX_NODES + 1];
+        self.dc_flow = 0.0;
         self.wall_w = [0.0; MAX_NODES];
         self.wall_s = [0.0; MAX_NODES];
     }
@@ -370,29 +429,104 @@ impl Network {
         self.beta[j] = b;
     }
 
-    /// The flow half-step for junctions `1..=nodes`:
-    /// `U_j ← α_j (U_j + c_j) + β_j (P_{j−1} − P_j)`, with `c_j` the DC compensation (zero in
-    /// the nasal branch). `nodes` is a multiple of eight (see [`padded`]);
-    /// junctions past the last real node are inert, and special junctions are overwritten by
-    /// the caller.
-    #[inline]
+    /// The flow half-step for junctions `1..=nodes`, in the shifted variables of the module
+    /// doc: `v_j ← α_j v_j + β_j (P̃_{j−1} − P̃_j)`. `nodes` is a multiple of eight (see
+    /// [`padded`]); junctions past the last real node are inert, and special junctions are
+    /// overwritten by the caller.
+    #[inline(always)]
     pub fn step_flows(&mut self, nodes: usize) {
         debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        flow_kernel(
+        let (u, a, b, p) = (
             &mut self.u[1..=nodes],
             &self.alpha[1..=nodes],
             &self.beta[1..=nodes],
-            &self.dc_compensation[1..=nodes],
             &self.p[..=nodes],
         );
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::flows(u, a, b, p)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        flow_kernel(u, a, b, p);
     }
 
     /// The pressure step for nodes `0..nodes` (a multiple of eight):
     /// `P_k ← P_k + (Δt/C_k)(U_k − U_{k+1}) − w_k`, where `w_k = Δt·v_k` is the wall's share.
-    #[inline]
+    #[inline(always)]
     pub fn step_pressures(&mut self, nodes: usize) {
         debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        pressure_kernel(
+        let (p, c, u, w) = (
+            &mut self.p[..nodes],
+            &self.c[..nodes],
+            &self.u[..=nodes],
+            &self.wall_w[..nodes],
+        );
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::pressures(p, c, u, w)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        pressure_kernel(p, c, u, w);
+    }
+
+    /// The wall step for nodes `0..nodes`, every `Δt_w`, semi-implicit in the wall's own
+    /// resistance and stiffness: `v ← κ(v + ω0²Δt_w P − bΔt_w s)`, `s ← s + Δt_w v`, driven by
+    /// the physical pressure `P = P̃ − S`. The wall velocity is kept pre-scaled as `w = Δt·v`,
+    /// the pressure drop it causes per internal step.
+    #[inline(always)]
+    pub fn step_walls(&mut self, sc: &StepConstants, nodes: usize) {
+        let (w, s, p, s0, on, k) = (
+            &mut self.wall_w[..nodes],
+            &mut self.wall_s[..nodes],
+            &self.p[..nodes],
+            &self.offset[..nodes],
+            &self.wall_on[..nodes],
+            wall_constants(sc),
+        );
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::walls(w, s, p, s0, on, k)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        wall_kernel(w, s, p, s0, on, k);
+    }
+
+    /// [`Network::step_flows`] in AVX2's eight lanes: the same arithmetic in the same order,
+    /// so the same flows to the bit.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(crate) unsafe fn step_flows_avx2(&mut self, nodes: usize) {
+        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
+        avx2::flows(
+            &mut self.u[1..=nodes],
+            &self.alpha[1..=nodes],
+            &self.beta[1..=nodes],
+            &self.p[..=nodes],
+        );
+    }
+
+    /// [`Network::step_pressures`] in AVX2's eight lanes, as [`Network::step_flows_avx2`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(crate) unsafe fn step_pressures_avx2(&mut self, nodes: usize) {
+        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
+        avx2::pressures(
             &mut self.p[..nodes],
             &self.c[..nodes],
             &self.u[..=nodes],
@@ -400,56 +534,202 @@ impl Network {
         );
     }
 
-    /// The wall step for nodes `0..nodes`, every `Δt_w`, semi-implicit in the wall's own
-    /// resistance and stiffness: `v ← κ(v + ω0²Δt_w P − bΔt_w s)`, `s ← s + Δt_w v`. The wall
-    /// velocity is kept pre-scaled as `w = Δt·v`, the pressure drop it causes per internal step.
+    /// [`Network::step_walls`] in AVX2's eight lanes, as [`Network::step_flows_avx2`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
     #[inline]
-    pub fn step_walls(&mut self, sc: &StepConstants, nodes: usize) {
-        // In terms of w = Δt v: w ← κ(w + ω0²Δt_wΔt P − bΔt_w s), s ← s + (Δt_w/Δt) w.
-        let k = [
-            sc.wall_kappa,
-            sc.wall_b_dt * sc.dt,
-            sc.wall_g_dt * sc.dt,
-            sc.dt_wall / sc.dt,
-        ];
-        wall_kernel(
+    pub(crate) unsafe fn step_walls_avx2(&mut self, sc: &StepConstants, nodes: usize) {
+        avx2::walls(
             &mut self.wall_w[..nodes],
             &mut self.wall_s[..nodes],
             &self.p[..nodes],
+            &self.offset[..nodes],
             &self.wall_on[..nodes],
-            k,
+            wall_constants(sc),
         );
     }
 }
 
-/// `u[j] ← a[j] (u[j] + c[j]) + b[j] (p[j] − p[j+1])` for every `j` (`p` is one longer).
-/// Inlined into the internal step, as [`pressure_kernel`]: a call per step and kernel cost
-/// about a tenth of the loop itself.
-#[inline]
-fn flow_kernel(u: &mut [f32], a: &[f32], b: &[f32], c: &[f32], p: &[f32]) {
+/// The wall update's constants `[κ, bΔt_wΔt, ω0²Δt_wΔt, Δt_w/Δt]`: in terms of `w = Δt v`,
+/// `w ← κ(w + ω0²Δt_wΔt P − bΔt_w s)`, `s ← s + (Δt_w/Δt) w`.
+#[inline(always)]
+fn wall_constants(sc: &StepConstants) -> [f32; 4] {
+    [
+        sc.wall_kappa,
+        sc.wall_b_dt * sc.dt,
+        sc.wall_g_dt * sc.dt,
+        sc.dt_wall / sc.dt,
+    ]
+}
+
+/// The three loops of the internal step written out in x86-64's vector lanes, eight nodes per
+/// turn: two SSE2 vectors of four (every x86-64 has SSE2) or one AVX2 vector of eight (where the
+/// CPU has it: [`crate::voice::Voice::set_avx2`]). The compiler's own vectorisation of the
+/// portable loops (what a Cortex-M4F runs, scalar) depends on where they are inlined, and its
+/// cost model for a generic x86-64 with AVX2 declines eight-lane unaligned loads; written out,
+/// the loops are the same wherever they are. Each lane does the portable loop's operations in
+/// the same order (no fused multiply–add), so every build gives the same samples to the bit.
+/// Lengths are multiples of eight ([`padded`]).
+#[cfg(target_arch = "x86_64")]
+macro_rules! lanes {
+    ($module:ident, $feature:literal, $vector:ident, $width:literal,
+     $load:ident, $store:ident, $add:ident, $sub:ident, $mul:ident, $splat:ident) => {
+        #[allow(unsafe_code)]
+        pub(crate) mod $module {
+            use core::arch::x86_64::{$add, $load, $mul, $splat, $store, $sub, $vector};
+
+            /// Nodes per turn of the loops.
+            const TURN: usize = 8;
+
+            /// `$width` lanes of `s` from `k`.
+            ///
+            /// # Safety
+            /// `k + $width <= s.len()`.
+            #[target_feature(enable = $feature)]
+            #[inline]
+            unsafe fn load(s: &[f32], k: usize) -> $vector {
+                debug_assert!(k + $width <= s.len());
+                // SAFETY: the lanes are inside `s` (the caller's contract).
+                unsafe { $load(s.as_ptr().add(k)) }
+            }
+
+            /// Stores `$width` lanes into `s` from `k`.
+            ///
+            /// # Safety
+            /// `k + $width <= s.len()`.
+            #[target_feature(enable = $feature)]
+            #[inline]
+            unsafe fn store(s: &mut [f32], k: usize, v: $vector) {
+                debug_assert!(k + $width <= s.len());
+                // SAFETY: the lanes are inside `s` (the caller's contract).
+                unsafe { $store(s.as_mut_ptr().add(k), v) }
+            }
+
+            /// [`super::flow_kernel`].
+            #[target_feature(enable = $feature)]
+            #[inline]
+            pub(crate) fn flows(u: &mut [f32], a: &[f32], b: &[f32], p: &[f32]) {
+                let n = u.len() / TURN * TURN;
+                let (u, a, b, p) = (&mut u[..n], &a[..n], &b[..n], &p[..=n]);
+                for k in (0..n).step_by($width) {
+                    // SAFETY: `k + $width <= n`, the length of `u`, `a` and `b`; `p` holds
+                    // `n + 1` and is read from `k + 1`.
+                    unsafe {
+                        let x = $mul(load(a, k), load(u, k));
+                        let y = $mul(load(b, k), $sub(load(p, k), load(p, k + 1)));
+                        store(u, k, $add(x, y));
+                    }
+                }
+            }
+
+            /// [`super::pressure_kernel`].
+            #[target_feature(enable = $feature)]
+            #[inline]
+            pub(crate) fn pressures(p: &mut [f32], c: &[f32], u: &[f32], w: &[f32]) {
+                let n = p.len() / TURN * TURN;
+                let (p, c, u, w) = (&mut p[..n], &c[..n], &u[..=n], &w[..n]);
+                for k in (0..n).step_by($width) {
+                    // SAFETY: `k + $width <= n`, the length of `p`, `c` and `w`; `u` holds
+                    // `n + 1` and is read from `k + 1`.
+                    unsafe {
+                        let flux = $mul(load(c, k), $sub(load(u, k), load(u, k + 1)));
+                        store(p, k, $add(load(p, k), $sub(flux, load(w, k))));
+                    }
+                }
+            }
+
+            /// [`super::wall_kernel`].
+            #[target_feature(enable = $feature)]
+            #[inline]
+            pub(crate) fn walls(
+                w: &mut [f32],
+                s: &mut [f32],
+                p: &[f32],
+                s0: &[f32],
+                on: &[f32],
+                k: [f32; 4],
+            ) {
+                let n = w.len() / TURN * TURN;
+                let (w, s, p, s0, on) = (&mut w[..n], &mut s[..n], &p[..n], &s0[..n], &on[..n]);
+                let [kappa, bdt, gdt, ratio] = k.map(|x| $splat(x));
+                for i in (0..n).step_by($width) {
+                    // SAFETY: `i + $width <= n`, the length of every slice.
+                    unsafe {
+                        let drive = $mul(gdt, $sub(load(p, i), load(s0, i)));
+                        let force = $sub($add(load(w, i), drive), $mul(bdt, load(s, i)));
+                        let nw = $mul($mul(load(on, i), kappa), force);
+                        store(w, i, nw);
+                        store(s, i, $add(load(s, i), $mul(ratio, nw)));
+                    }
+                }
+            }
+        }
+    };
+}
+
+#[cfg(target_arch = "x86_64")]
+lanes!(
+    sse2,
+    "sse2",
+    __m128,
+    4,
+    _mm_loadu_ps,
+    _mm_storeu_ps,
+    _mm_add_ps,
+    _mm_sub_ps,
+    _mm_mul_ps,
+    _mm_set1_ps
+);
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+lanes!(
+    avx2,
+    "avx2",
+    __m256,
+    8,
+    _mm256_loadu_ps,
+    _mm256_storeu_ps,
+    _mm256_add_ps,
+    _mm256_sub_ps,
+    _mm256_mul_ps,
+    _mm256_set1_ps
+);
+
+/// `u[j] ← a[j] u[j] + b[j] (p[j] − p[j+1])` for every `j` (`p` is one longer): the portable
+/// flow half-step (scalar on a Cortex-M4F; on x86-64 the reference its vector lanes are tested
+/// against). Inlined into the internal step, as [`pressure_kernel`]: a call per step and kernel
+/// cost about a tenth of the loop itself.
+#[inline(always)]
+#[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
+fn flow_kernel(u: &mut [f32], a: &[f32], b: &[f32], p: &[f32]) {
     let n = u.len();
-    let (a, b, c, up, down) = (&a[..n], &b[..n], &c[..n], &p[..n], &p[1..=n]);
-    for (((((u, &a), &b), &c), &pu), &pd) in u.iter_mut().zip(a).zip(b).zip(c).zip(up).zip(down) {
-        *u = a * (*u + c) + b * (pu - pd);
+    let (a, b, up, down) = (&a[..n], &b[..n], &p[..n], &p[1..=n]);
+    for ((((u, &a), &b), &pu), &pd) in u.iter_mut().zip(a).zip(b).zip(up).zip(down) {
+        *u = a * *u + b * (pu - pd);
     }
 }
 
-/// The wall update of [`Network::step_walls`] over matching slices (every few samples: not
-/// inlined, which is the cheaper choice on a Cortex-M4F).
+/// The wall update of [`Network::step_walls`] over matching slices; `p − s0` is the physical
+/// pressure. Every few samples: not inlined, which is the cheaper choice on a Cortex-M4F.
 #[inline(never)]
-fn wall_kernel(w: &mut [f32], s: &mut [f32], p: &[f32], on: &[f32], k: [f32; 4]) {
+#[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
+fn wall_kernel(w: &mut [f32], s: &mut [f32], p: &[f32], s0: &[f32], on: &[f32], k: [f32; 4]) {
     let n = w.len();
-    let (s, p, on) = (&mut s[..n], &p[..n], &on[..n]);
+    let (s, p, s0, on) = (&mut s[..n], &p[..n], &s0[..n], &on[..n]);
     let [kappa, bdt, gdt, ratio] = k;
-    for (((w, s), &p), &on) in w.iter_mut().zip(s.iter_mut()).zip(p).zip(on) {
-        let nw = on * kappa * (*w + gdt * p - bdt * *s);
+    for ((((w, s), &p), &s0), &on) in w.iter_mut().zip(s.iter_mut()).zip(p).zip(s0).zip(on) {
+        let nw = on * kappa * (*w + gdt * (p - s0) - bdt * *s);
         *w = nw;
         *s += ratio * nw;
     }
 }
 
 /// `p[k] ← p[k] + c[k] (u[k] − u[k+1]) − w[k]` for every `k` (`u` is one longer).
-#[inline]
+#[inline(always)]
+#[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
 fn pressure_kernel(p: &mut [f32], c: &[f32], u: &[f32], w: &[f32]) {
     let n = p.len();
     let (c, uin, uout, w) = (&c[..n], &u[..n], &u[1..=n], &w[..n]);
@@ -519,6 +799,59 @@ mod tests {
         // An open junction of the same tube passes hundreds of litres per second unhindered
         // by viscosity alone: the closure is what stops the flow.
         assert!(steady(0) > 1e3, "open {}", steady(0));
+    }
+
+    /// Deterministic values in `[-1, 1)` (a linear congruential generator).
+    fn fill(v: &mut [f32], seed: &mut u32) {
+        for x in v {
+            *seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            *x = (*seed >> 8) as f32 / 8_388_608.0 - 1.0;
+        }
+    }
+
+    /// Runs `f` on a copy of `x` cut to `n`, returns the whole copy.
+    fn on<const L: usize>(x: [f32; L], n: usize, f: impl Fn(&mut [f32])) -> [u32; L] {
+        let mut x = x;
+        f(&mut x[..n]);
+        x.map(f32::to_bits)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn the_vector_lanes_do_the_portable_loops_arithmetic_to_the_bit() {
+        let mut seed = 1;
+        let k = [0.9, 0.01, 0.02, 8.0];
+        for n in (8..=MAX_NODES).step_by(8) {
+            let mut v = [[0.0f32; MAX_NODES + 1]; 7];
+            for x in &mut v {
+                fill(x, &mut seed);
+            }
+            let [u, a, b, p, c, w, s] = v;
+            let wall = |kernel: &dyn Fn(&mut [f32], &mut [f32])| {
+                let (mut w, mut s) = (w, s);
+                kernel(&mut w[..n], &mut s[..n]);
+                (w.map(f32::to_bits), s.map(f32::to_bits))
+            };
+            let flows = on(u, n, |u| flow_kernel(u, &a, &b, &p));
+            let pressures = on(p, n, |p| pressure_kernel(p, &c, &u, &w));
+            let walls = wall(&|w, s| wall_kernel(w, s, &p, &c, &a, k));
+            // SAFETY: every x86-64 CPU has SSE2.
+            unsafe {
+                assert_eq!(on(u, n, |u| sse2::flows(u, &a, &b, &p)), flows, "{n}");
+                assert_eq!(on(p, n, |p| sse2::pressures(p, &c, &u, &w)), pressures);
+                assert_eq!(wall(&|w, s| sse2::walls(w, s, &p, &c, &a, k)), walls);
+            }
+            #[cfg(feature = "std")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2.
+                unsafe {
+                    assert_eq!(on(u, n, |u| avx2::flows(u, &a, &b, &p)), flows, "{n}");
+                    assert_eq!(on(p, n, |p| avx2::pressures(p, &c, &u, &w)), pressures);
+                    assert_eq!(wall(&|w, s| avx2::walls(w, s, &p, &c, &a, k)), walls);
+                }
+            }
+        }
     }
 
     #[test]

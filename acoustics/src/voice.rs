@@ -20,10 +20,18 @@
 //! block equals `tick` sample by sample; `reset` reproduces a run bit for bit; a non-finite value
 //! anywhere resets the acoustic state to silence and raises [`Voice::fault`].
 //!
+//! Instruction sets: on x86-64 with the `std` feature the sample loop is compiled twice, for
+//! the baseline (the tube's sweeps in SSE2's four lanes) and for AVX2 (eight), and the voice
+//! runs the AVX2 one where [`Voice::new`] finds the CPU has it ([`Voice::set_avx2`]). Both do
+//! the same operations in the same order, so they give the same samples to the bit, as does the
+//! scalar build of a Cortex-M4F.
+//!
 //! Units: output in Pa; inside, cgs as in [`tube`].
 
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
-use crate::glottis::{FlowConstants, GlottisParams, GlottisState, PulseShape, vibration_factor};
+use crate::glottis::{
+    FlowConstants, GlottalFlow, GlottisParams, GlottisState, PulseShape, vibration_factor,
+};
 use crate::nasal::{NasalTract, PORT_LENGTH_CM};
 use crate::noise::{Shaper, SourceParams, WhiteNoise, source_amplitude};
 use crate::radiation::{LoadCoefficients, LoadConstants, far_field_gain};
@@ -349,6 +357,12 @@ pub struct Voice {
     /// (see [`Voice::refresh`]); zero otherwise.
     closing_dalpha: f32,
     closing_dbeta: f32,
+    /// The closing constriction junction's resistance at the last refresh, g/(s·cm⁴): its
+    /// steady drop in the shifted variables ([`Network::set_dc_flow`]) is this times `U_dc`.
+    closing_r: f32,
+    /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
+    /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
+    junction_r: [f32; tube::MAX_JUNCTIONS],
     lip_area: Scalar,
     port_area: Scalar,
     constriction_area: Scalar,
@@ -369,6 +383,8 @@ pub struct Voice {
     fresh: bool,
     glottis: GlottisState,
     glottal_area: f32,
+    /// The glottal flow equation at this sample's area.
+    glottal_flow: GlottalFlow,
     lip_inertance_flow: f32,
     lip_load: LoadCoefficients,
     nostril_inertance_flow: f32,
@@ -399,6 +415,21 @@ pub struct Voice {
     nostril_flow_sum: f32,
     lip_flow: f32,
     nostril_flow: f32,
+    /// Whether the internal step runs its AVX2 instantiation ([`Voice::set_avx2`]).
+    avx2: bool,
+}
+
+/// Whether this CPU can run the AVX2 instantiation of the sample loop: detected at run time on
+/// x86-64 with the `std` feature; never elsewhere (a Cortex-M4F, a `no_std` build).
+fn avx2_detected() -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    {
+        false
+    }
 }
 
 /// Holds a node's `Δt/C` to the leapfrog's bound `c·b ≤ 1.98` (see
@@ -605,6 +636,8 @@ impl Voice {
             oral_k: [0.0; MAX_ORAL + 1],
             closing_dalpha: 0.0,
             closing_dbeta: 0.0,
+            closing_r: 0.0,
+            junction_r: [0.0; tube::MAX_JUNCTIONS],
             lip_area: Scalar::default(),
             port_area: Scalar::default(),
             constriction_area: Scalar::default(),
@@ -630,6 +663,7 @@ impl Voice {
             fresh: true,
             glottis: GlottisState::default(),
             glottal_area: 0.0,
+            glottal_flow: GlottalFlow::CLOSED,
             lip_inertance_flow: 0.0,
             lip_load: LoadCoefficients {
                 a1: 0.0,
@@ -663,6 +697,7 @@ impl Voice {
             amp_frication: 0.0,
             bernoulli_velocity: 0.0,
             dc_flow: 0.0,
+            avx2: avx2_detected(),
             lip_flow_sum: 0.0,
             nostril_flow_sum: 0.0,
             lip_flow: 0.0,
@@ -729,13 +764,16 @@ impl Voice {
             net.set_compliance(k, at * dxt / rho_c2, &sc);
         }
         for j in TRACHEA_START + 1..ORAL_START {
-            net.set_junction(j, at / (rho * dxt), d.mu8pi * dxt / (at * at), &sc);
+            self.junction_r[j] = d.mu8pi * dxt / (at * at);
+            net.set_junction(j, at / (rho * dxt), self.junction_r[j], &sc);
         }
         // Lungs to the first trachea section: the airway resistance and a half-section.
+        self.junction_r[TRACHEA_START] =
+            self.params.lung_resistance + d.mu8pi * 0.5 * dxt / (at * at);
         net.set_junction(
             TRACHEA_START,
             2.0 * at / (rho * dxt),
-            self.params.lung_resistance + d.mu8pi * 0.5 * dxt / (at * at),
+            self.junction_r[TRACHEA_START],
             &sc,
         );
         // Nasal tract: fixed, resampled.
@@ -773,6 +811,7 @@ impl Voice {
         self.net.reset_state();
         self.glottis = GlottisState::default();
         self.glottal_area = 0.0;
+        self.glottal_flow = GlottalFlow::CLOSED;
         self.lip_inertance_flow = 0.0;
         self.nostril_inertance_flow = 0.0;
         self.prev_out_flow = 0.0;
@@ -841,12 +880,12 @@ impl Voice {
         let pa = PA_PER_DYN_CM2 as f32;
         let jc = o + self.constriction_entry;
         Probe {
-            glottal_flow_cm3_s: self.net.u[o],
+            glottal_flow_cm3_s: self.net.flow(o),
             glottal_area_cm2: self.glottal_area,
             lip_flow_cm3_s: self.lip_flow,
             nostril_flow_cm3_s: self.nostril_flow,
-            subglottal_pressure_pa: self.net.p[o - 1] * pa,
-            constriction_pressure_pa: self.net.p[jc - 1] * pa,
+            subglottal_pressure_pa: self.net.pressure(o - 1) * pa,
+            constriction_pressure_pa: self.net.pressure(jc - 1) * pa,
             constriction_area_cm2: self.constriction_area.cur,
             frication_pa: self.amp_frication * pa,
             aspiration_pa: self.amp_aspiration * pa,
@@ -1055,22 +1094,25 @@ impl Voice {
                 SourceMode::Flow => 0.0,
             };
 
+            let total = &mut self.junction_r[o + 1..=o + n];
+            let r = &self.oral_r[1..=n];
+            let k = &self.oral_k[1..=n];
+            for ((t, &r), &k) in total.iter_mut().zip(r).zip(k) {
+                *t = r + k * udc;
+            }
             let alpha = &mut self.net.alpha[o + 1..=o + n];
             let beta = &mut self.net.beta[o + 1..=o + n];
             let y = &self.oral_y.cur[1..=n];
-            let r = &self.oral_r[1..=n];
-            let k = &self.oral_k[1..=n];
-            for ((((a, b), &y), &r), &k) in
-                alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(r).zip(k)
-            {
+            let total = &self.junction_r[o + 1..=o + n];
+            for (((a, b), &y), &t) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(total) {
                 let ydt = y * dt;
-                let na = 1.0 / (sc.loss + (r + k * udc) * ydt);
+                let na = 1.0 / (sc.loss + t * ydt);
                 *a = na;
                 *b = ydt * na;
             }
             // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
-            // the DC flow is added back before it acts.
-            self.net.set_dc_compensation((sc.loss - 1.0) * udc);
+            // the DC flow is spared it (in shifted variables; see the tube's module doc).
+            self.net.set_dc_flow(udc, &self.junction_r);
 
             // A closing constriction's coefficients go from these to the next refresh's step
             // by step, not at once: the flow through it, inertial until the last moment,
@@ -1091,6 +1133,7 @@ impl Voice {
                 );
                 let j = o + jc;
                 if nb < self.net.beta[j] {
+                    self.closing_r = self.junction_r[j];
                     let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
                     self.closing_dalpha = (na - self.net.alpha[j]) * per_step;
                     self.closing_dbeta = (nb - self.net.beta[j]) * per_step;
@@ -1146,7 +1189,7 @@ impl Voice {
         // The folds follow the mean pressure drop across them.
         let gp = &self.params.glottis;
         let drop = match self.params.source {
-            SourceMode::Aerodynamic => self.net.p[o - 1] - self.net.p[o],
+            SourceMode::Aerodynamic => self.net.pressure(o - 1) - self.net.pressure(o),
             SourceMode::Flow => self.lung.cur,
         };
         self.glottis.mean_drop_dyn_cm2 +=
@@ -1168,7 +1211,7 @@ impl Voice {
         } else {
             source_amplitude(
                 &gp.aspiration,
-                self.net.u[o],
+                self.net.flow(o),
                 self.glottal_area,
                 self.d.rho_over_c,
                 self.d.nu,
@@ -1178,7 +1221,7 @@ impl Voice {
         let jc = o + self.constriction_junction;
         self.amp_frication = source_amplitude(
             &self.params.frication,
-            self.net.u[jc],
+            self.net.flow(jc),
             self.constriction_area.cur,
             self.d.rho_over_c,
             self.d.nu,
@@ -1220,37 +1263,52 @@ impl Voice {
         }
     }
 
-    /// One internal step of the whole network.
-    #[inline]
-    fn substep(&mut self) {
+    /// One internal step of the whole network. The network keeps its state in shifted
+    /// variables (see the [`tube`] module doc): flows on the series path are `U − U_dc`, and
+    /// the special junctions below convert.
+    #[inline(always)]
+    fn substep<const AVX2: bool>(&mut self) {
         let d = &self.d;
-        let dt = d.sc.dt;
         let o = ORAL_START;
         let lips = d.layout.lips();
         let active = self.active_nodes;
+        let udc = self.net.dc_flow;
 
-        let a_g = self.glottal_area;
-        let ug_old = self.net.u[o];
+        let ug_old = self.net.u[o] + udc;
         let un_old = self.net.u[d.layout.nodes()];
+        // A closing constriction's coefficients move step by step; the shifted update is then
+        // off by `U_dc (α loss + β R − 1)`, which is put back after the sweep.
+        let mut closing = None;
         if self.closing_dbeta != 0.0 {
             let j = o + self.constriction_junction;
-            self.net.alpha[j] += self.closing_dalpha;
-            self.net.beta[j] = (self.net.beta[j] + self.closing_dbeta).max(0.0);
+            let (a, b) = (&mut self.net.alpha[j], &mut self.net.beta[j]);
+            *a += self.closing_dalpha;
+            *b = (*b + self.closing_dbeta).max(0.0);
+            closing = Some((j, udc * (*a * d.sc.loss + *b * self.closing_r - 1.0)));
         }
-        self.net.step_flows(active);
+        if AVX2 {
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            #[allow(unsafe_code)]
+            // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
+            unsafe {
+                self.net.step_flows_avx2(active)
+            };
+        } else {
+            self.net.step_flows(active);
+        }
         let net = &mut self.net;
-        // Glottis (or an imposed flow).
-        net.u[o] = match (self.flow_source, self.params.source) {
+        if let Some((j, error)) = closing {
+            net.u[j] += error;
+        }
+        // Glottis (or an imposed flow); the drop is the same in the shifted pressures.
+        let ug = match (self.flow_source, self.params.source) {
             (Some(flow), _) => flow,
-            (None, SourceMode::Aerodynamic) => d.flow.step(
-                ug_old,
-                a_g,
-                net.p[o - 1] - net.p[o] + self.p_aspiration,
-                self.glottis_adjoining,
-                dt,
-            ),
-            (None, SourceMode::Flow) => a_g * self.bernoulli_velocity,
+            (None, SourceMode::Aerodynamic) => self
+                .glottal_flow
+                .step(ug_old, net.p[o - 1] - net.p[o] + self.p_aspiration),
+            (None, SourceMode::Flow) => self.glottal_area * self.bernoulli_velocity,
         };
+        net.u[o] = ug - udc;
         // Frication source downstream of the narrowest constriction.
         if self.p_frication != 0.0 {
             let jf = o + self.frication_junction;
@@ -1258,16 +1316,17 @@ impl Voice {
         }
         // Lips into the radiation load (the pad node beyond has zero pressure).
         let hist = self.lip_load.history(self.lip_inertance_flow) + self.dither;
-        let ul = (net.u[lips] + net.beta[lips] * hist) * self.lip_gain;
-        net.u[lips] = ul;
+        let ul = (net.u[lips] + udc + net.beta[lips] * hist) * self.lip_gain;
+        net.u[lips] = ul - udc;
         self.lip_inertance_flow = self.lip_load.update(self.lip_inertance_flow, ul);
         self.lip_flow_sum += ul;
         if self.nasal_awake {
             let ns = d.layout.nasal_start();
             let m = d.layout.nodes();
-            // The port draws on the oral node at the velum (the loop used the pad's zero).
+            // The port draws on the oral node at the velum (the sweep used the pad's shifted
+            // pressure, which is its offset: the physical one is zero).
             let pn = o + self.port_node;
-            net.u[ns] += net.beta[ns] * net.p[pn];
+            net.u[ns] += net.beta[ns] * (net.p[pn] - net.offset[pn] - net.offset[lips]);
             // Nostrils into their radiation load.
             let v = net.alpha[m] * un_old + net.beta[m] * net.p[m - 1];
             let un =
@@ -1275,16 +1334,90 @@ impl Voice {
             net.u[m] = un;
             self.nostril_inertance_flow = d.nostril.update(self.nostril_inertance_flow, un);
             self.nostril_flow_sum += un;
-            net.step_pressures(active);
+            Self::step_pressures::<AVX2>(net, active);
             net.p[pn] -= net.c[pn] * net.u[ns];
         } else {
-            net.step_pressures(active);
+            Self::step_pressures::<AVX2>(net, active);
+        }
+    }
+
+    /// The pressure step of [`Voice::substep`], in the portable or the AVX2 instantiation.
+    #[inline(always)]
+    fn step_pressures<const AVX2: bool>(net: &mut Network, nodes: usize) {
+        if AVX2 {
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            #[allow(unsafe_code)]
+            // SAFETY: as in `substep`.
+            unsafe {
+                net.step_pressures_avx2(nodes)
+            };
+        } else {
+            net.step_pressures(nodes);
         }
     }
 
     /// Renders one sample of radiated pressure, Pa.
     #[inline]
     pub fn tick(&mut self) -> f32 {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if self.avx2 {
+            #[allow(unsafe_code)]
+            // SAFETY: `avx2` is set only where `avx2_detected` found the CPU to have AVX2.
+            return unsafe { self.tick_avx2() };
+        }
+        self.sample::<false>()
+    }
+
+    /// Renders `out.len()` samples of radiated pressure, Pa; the same as calling
+    /// [`Voice::tick`] for each.
+    pub fn process(&mut self, out: &mut [f32]) {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if self.avx2 {
+            #[allow(unsafe_code)]
+            // SAFETY: as in `tick`.
+            unsafe {
+                self.process_avx2(out)
+            };
+            return;
+        }
+        for y in out.iter_mut() {
+            *y = self.sample::<false>();
+        }
+    }
+
+    /// Whether the sample loop runs compiled for AVX2 (eight lanes to SSE2's four in the
+    /// leapfrog sweeps; x86-64 only, detected at run time with the `std` feature, on by default
+    /// where the CPU has it). The two are the same arithmetic in the same order, so they give
+    /// the same samples to the bit; [`Voice::set_avx2`] chooses.
+    pub fn avx2(&self) -> bool {
+        self.avx2
+    }
+
+    /// Runs the sample loop compiled for AVX2 if `enable` and the CPU has it, and the portable
+    /// build otherwise; returns what is now in use.
+    pub fn set_avx2(&mut self, enable: bool) -> bool {
+        self.avx2 = enable && avx2_detected();
+        self.avx2
+    }
+
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn tick_avx2(&mut self) -> f32 {
+        self.sample::<true>()
+    }
+
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn process_avx2(&mut self, out: &mut [f32]) {
+        for y in out.iter_mut() {
+            *y = self.sample::<true>();
+        }
+    }
+
+    /// One sample of radiated pressure, Pa: the body of [`Voice::tick`], inlined into each
+    /// instantiation of the sample loop.
+    #[inline(always)]
+    fn sample<const AVX2: bool>(&mut self) -> f32 {
         if self.ramp_left > 0 {
             self.ramp_left -= 1;
             if self.ramp_left == 0 {
@@ -1316,6 +1449,10 @@ impl Voice {
         let shape = self.pulse.at(phase);
         let a_g = self.abduction.cur + self.vibration_area * shape;
         self.glottal_area = a_g;
+        self.glottal_flow = self
+            .d
+            .flow
+            .at_area(a_g, self.glottis_adjoining, self.d.sc.dt);
 
         // The lungs, a pressure source (with a tiny dither against subnormal numbers).
         self.dither = -self.dither;
@@ -1341,10 +1478,19 @@ impl Voice {
         };
 
         for _ in 0..self.d.oversample {
-            self.substep();
+            self.substep::<AVX2>();
         }
         if self.wall_countdown == 0 {
-            self.net.step_walls(&self.d.sc, self.active_nodes);
+            if AVX2 {
+                #[cfg(all(feature = "std", target_arch = "x86_64"))]
+                #[allow(unsafe_code)]
+                // SAFETY: as in `substep`.
+                unsafe {
+                    self.net.step_walls_avx2(&self.d.sc, self.active_nodes)
+                };
+            } else {
+                self.net.step_walls(&self.d.sc, self.active_nodes);
+            }
             self.wall_countdown = self.d.wall_every;
         }
         self.wall_countdown -= 1;
@@ -1367,13 +1513,5 @@ impl Voice {
             return 0.0;
         }
         out
-    }
-
-    /// Renders `out.len()` samples of radiated pressure, Pa; the same as calling
-    /// [`Voice::tick`] for each.
-    pub fn process(&mut self, out: &mut [f32]) {
-        for y in out.iter_mut() {
-            *y = self.tick();
-        }
     }
 }
