@@ -9,7 +9,12 @@
 //!   closure), so the count covers the contact and saturation paths.
 //! - `voice`: the acoustics alone at 44.1 kHz (a `Voice` with up to 40 oral and 20 nasal
 //!   sections), a one-second cycle of vowel, lip closure and release, and nasal murmur
-//!   (`workloads::voice_target`).
+//!   (`workloads::voice_target`), with the sample loop the CPU runs best (AVX2 where it has
+//!   it, see `Voice::set_avx2`);
+//! - `voice-portable`: the same in the portable build of the sample loop (SSE2's four lanes on
+//!   x86-64), what a CPU without AVX2 runs;
+//! - `voice-nasal`: the worst case, the nasal branch awake throughout: a nasalized vowel (the
+//!   neutral tract, port 1 cm²), at the best loop the CPU has.
 //! - `pipeline`: the whole `Synthesizer` (controller, plant, geometry, acoustics) at 44.1 kHz
 //!   on the 3 s utterance \[aka ama asa\] of `workloads::utterance`, in blocks of 64 samples.
 //!
@@ -77,13 +82,17 @@ fn run_workload(plant: &mut Plant, rest: &MotorCommand, frames: usize) -> f32 {
 }
 
 #[inline(never)]
-fn run_workload_voice(voice: &mut Voice, samples: usize) -> f32 {
+fn run_workload_voice(voice: &mut Voice, samples: usize, nasal: bool) -> f32 {
     let mut block = [0.0f32; 64];
     let mut acc = 0.0;
     let mut done = 0;
     while done < samples {
         let n = block.len().min(samples - done);
-        workloads::render_voice(voice, done, &mut block[..n]);
+        if nasal {
+            workloads::render_nasal_vowel(voice, done, &mut block[..n]);
+        } else {
+            workloads::render_voice(voice, done, &mut block[..n]);
+        }
         acc += block[..n].iter().sum::<f32>();
         done += n;
     }
@@ -134,17 +143,22 @@ fn main() {
                 std::mem::size_of::<Plant>()
             );
         }
-        "voice" => {
+        "voice" | "voice-portable" | "voice-nasal" => {
             let mut voice = workloads::voice();
+            if workload == "voice-portable" {
+                voice.set_avx2(false);
+            }
+            let nasal = workload == "voice-nasal";
             let samples = (seconds * f64::from(workloads::FS)).round() as usize;
-            let acc = run_workload_voice(&mut voice, samples);
+            let acc = run_workload_voice(&mut voice, samples, nasal);
             black_box(acc);
             let (oral, nasal) = voice.sections();
             println!(
-                "voice: {samples} samples at {} Hz, {oral} oral and {nasal} nasal sections, \
-                 oversampled {}x, fault {:?}, voice {} bytes",
+                "{workload}: {samples} samples at {} Hz, {oral} oral and {nasal} nasal sections, \
+                 oversampled {}x, AVX2 {}, fault {:?}, voice {} bytes",
                 workloads::FS,
                 voice.oversample(),
+                voice.avx2(),
                 voice.fault(),
                 std::mem::size_of::<Voice>()
             );
@@ -167,7 +181,10 @@ fn main() {
             );
         }
         other => {
-            eprintln!("budget: unknown workload {other:?}; known: plant, voice, pipeline");
+            eprintln!(
+                "budget: unknown workload {other:?}; known: plant, voice, voice-portable, \
+                 voice-nasal, pipeline"
+            );
             std::process::exit(2);
         }
     }

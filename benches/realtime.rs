@@ -1,7 +1,8 @@
 //! Wall-clock cost of the acoustics and of the whole chain at 44.1 kHz, by criterion.
 //!
 //! - `acoustics`: the `voice` workload (a `Voice` through vowel, lip closure and release, nasal
-//!   murmur; see `support/workloads.rs`), 10 ms per iteration; criterion's throughput is samples
+//!   murmur; see `support/workloads.rs`), 10 ms per iteration, with the sample loop the CPU runs
+//!   best (AVX2 where it has it) and with the portable one; criterion's throughput is samples
 //!   per second, its time per iteration divided by 441 the time per sample.
 //! - `pipeline`: the whole `Synthesizer` rendering the 3 s utterance \[aka ama asa\] from its
 //!   start, in blocks of 64 samples; the real-time factor is 3 s over the time per iteration.
@@ -18,20 +19,26 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn acoustics(c: &mut Criterion) {
-    let mut voice = workloads::voice();
-    let mut block = [0.0f32; 441];
-    let mut start = 0usize;
     let mut g = c.benchmark_group("acoustics");
-    g.throughput(Throughput::Elements(block.len() as u64));
-    g.bench_function("voice, 441 samples at 44.1 kHz", |b| {
-        b.iter(|| {
-            workloads::render_voice(&mut voice, start, &mut block);
-            // On through the cycle of shapes; the wrap, after 1.32 s, falls on a whole number
-            // of blocks and of control frames (44 samples).
-            start = (start + block.len()) % (3 * 44 * block.len());
-            black_box(block[0])
-        })
-    });
+    g.throughput(Throughput::Elements(441));
+    for (name, avx2) in [
+        ("voice, 441 samples at 44.1 kHz", true),
+        ("voice, portable loop, 441 samples at 44.1 kHz", false),
+    ] {
+        let mut voice = workloads::voice();
+        voice.set_avx2(avx2);
+        let mut block = [0.0f32; 441];
+        let mut start = 0usize;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                workloads::render_voice(&mut voice, start, &mut block);
+                // On through the cycle of shapes; the wrap, after 1.76 s, falls on a whole
+                // number of blocks and of control frames (176 samples).
+                start = (start + block.len()) % (176 * block.len());
+                black_box(block[0])
+            })
+        });
+    }
     g.finish();
 }
 

@@ -72,13 +72,34 @@ pub fn voice_target(t_s: f32) -> (AreaFunction, Phonation) {
 /// a new target at every control frame.
 pub fn render_voice(voice: &mut Voice, start: usize, out: &mut [f32]) {
     let frame = voice.control_frame_samples();
-    for (i, y) in out.iter_mut().enumerate() {
-        let n = start + i;
+    let mut done = 0;
+    while done < out.len() {
+        let n = start + done;
         if n.is_multiple_of(frame) {
             let (af, ph) = voice_target(n as f32 / FS as f32);
             voice.set_target(&af, &ph);
         }
-        *y = voice.tick();
+        // Up to the next frame, or the end of the block.
+        let run = (frame - n % frame).min(out.len() - done);
+        voice.process(&mut out[done..done + run]);
+        done += run;
+    }
+}
+
+/// Renders `out.len()` samples of a nasalized vowel (the neutral tract with the port open
+/// 1 cm², modal voice at 110 Hz), starting at sample `start`: the nasal branch never sleeps.
+pub fn render_nasal_vowel(voice: &mut Voice, start: usize, out: &mut [f32]) {
+    let frame = voice.control_frame_samples();
+    let (af, ph) = (neutral_with_lips(3.0, 1.0), voice_target(0.0).1);
+    let mut done = 0;
+    while done < out.len() {
+        let n = start + done;
+        if n.is_multiple_of(frame) {
+            voice.set_target(&af, &ph);
+        }
+        let run = (frame - n % frame).min(out.len() - done);
+        voice.process(&mut out[done..done + run]);
+        done += run;
     }
 }
 
