@@ -14,7 +14,8 @@
 //! - `voice-portable`: the same in the portable build of the sample loop (SSE2's four lanes on
 //!   x86-64), what a CPU without AVX2 runs;
 //! - `voice-nasal`: the worst case, the nasal branch awake throughout: a nasalized vowel (the
-//!   neutral tract, port 1 cm²), at the best loop the CPU has.
+//!   neutral tract, port 1 cm²) on the finest grid, 40 oral and 20 nasal sections
+//!   (`workloads::voice_finest`), at the best loop the CPU has.
 //! - `pipeline`: the whole `Synthesizer` (controller, plant, geometry, acoustics) at 44.1 kHz
 //!   on the 3 s utterance \[aka ama asa\] of `workloads::utterance`, in blocks of 64 samples.
 //!
@@ -144,11 +145,15 @@ fn main() {
             );
         }
         "voice" | "voice-portable" | "voice-nasal" => {
-            let mut voice = workloads::voice();
+            let nasal = workload == "voice-nasal";
+            let mut voice = if nasal {
+                workloads::voice_finest()
+            } else {
+                workloads::voice()
+            };
             if workload == "voice-portable" {
                 voice.set_avx2(false);
             }
-            let nasal = workload == "voice-nasal";
             let samples = (seconds * f64::from(workloads::FS)).round() as usize;
             let acc = run_workload_voice(&mut voice, samples, nasal);
             black_box(acc);

@@ -29,6 +29,18 @@ pub fn voice() -> Voice {
     .expect("default voice")
 }
 
+/// A voice on the finest grid the default parameters allow, 40 oral (the most) and 20 nasal
+/// sections at [`FS`]: a shortest tract of 15.9 cm, 40 sections of the Courant limit's
+/// 0.397 cm at the internal 88.2 kHz.
+pub fn voice_finest() -> Voice {
+    Voice::new(VoiceParams {
+        sample_rate_hz: FS,
+        min_tract_length_cm: 15.9,
+        ..VoiceParams::default()
+    })
+    .expect("finest voice")
+}
+
 /// The neutral tube with the lip section set to `area_cm2` and the velopharyngeal port to
 /// `port_cm2`.
 fn neutral_with_lips(area_cm2: f32, port_cm2: f32) -> AreaFunction {
