@@ -356,3 +356,28 @@ proptest! {
         prop_assert!(v.fault().is_none());
     }
 }
+
+#[test]
+fn a_closure_grazing_the_velum_does_not_make_the_nasal_branch_click() {
+    // The velar section closes one 4 ms frame and opens to 0.1 cm² the next, as a dorsum
+    // sliding along the velum does. With the port closed that clicks a little; with the port
+    // open, the nasal branch must stay attached behind the closure rather than jump across it
+    // each frame (which doubled the peak: 8.7 times the closed port's, now 4.2).
+    let frame_s = voice().control_frame_samples() as f32 / FS as f32;
+    let peak_of_flicker = |port_cm2: f32| {
+        let mut v = voice();
+        let (y, _) = render(&mut v, 0.5, |t| {
+            let closed = t > 0.2 && ((t / frame_s) as usize).is_multiple_of(2);
+            let mut af = tube_with(17, 19, if closed { 0.0 } else { 0.1 });
+            af.set_nasal_coupling_cm2(port_cm2).unwrap();
+            (af, modal())
+        });
+        assert!(y.iter().all(|x| x.is_finite()));
+        y[(0.2 * FS as f32) as usize..]
+            .iter()
+            .fold(0.0f32, |m, &x| m.max(x.abs()))
+    };
+    let (oral, nasal) = (peak_of_flicker(0.0), peak_of_flicker(1.0));
+    println!("flicker at the velum: peak {oral:.3} Pa with the port closed, {nasal:.3} Pa open");
+    assert!(nasal < 6.0 * oral, "{nasal} Pa against {oral} Pa");
+}

@@ -196,6 +196,10 @@ pub struct Probe {
 /// tract is closed at the velum, the port opens behind the closure instead.
 const PORT_NODE_MIN_AREA_CM2: f32 = 0.05;
 
+/// Mean area the nodes between a port moved behind a closure and its place at the velum must
+/// have for it to move back, cm² (four times [`PORT_NODE_MIN_AREA_CM2`]: a hysteresis).
+const PORT_NODE_RETURN_AREA_CM2: f32 = 0.2;
+
 /// Largest output magnitude accepted before the guard trips, Pa (a 194 dB sound).
 const RUNAWAY_PA: f32 = 1e5;
 
@@ -945,6 +949,15 @@ impl Voice {
         let open = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_MIN_AREA_CM2;
         if let Some(k) = (0..=port).rev().find(|&k| open(k)) {
             port = k;
+        }
+        // Back toward the velum only over nodes open wide: a dorsum grazing the velum closes
+        // the tract one frame and not the next, and the port would jump between the nodes on
+        // either side of it, each jump a step in the pressure that drives the nasal branch.
+        let current = self.pending.port_node;
+        let wide =
+            |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_RETURN_AREA_CM2;
+        if port > current && !self.fresh && !(current + 1..=port).all(wide) {
+            port = current;
         }
         self.pending.port_node = port;
         let lip_area = tract.areas_cm2()[tract.len() - 1];
