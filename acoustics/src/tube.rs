@@ -435,42 +435,22 @@ impl Network {
     /// overwritten by the caller.
     #[inline(always)]
     pub fn step_flows(&mut self, nodes: usize) {
-        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        let (u, a, b, p) = (
-            &mut self.u[1..=nodes],
-            &self.alpha[1..=nodes],
-            &self.beta[1..=nodes],
-            &self.p[..=nodes],
-        );
-        #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
-        // SAFETY: every x86-64 CPU has SSE2.
+        // SAFETY: the portable build needs nothing of the CPU.
         unsafe {
-            sse2::flows(u, a, b, p)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        flow_kernel(u, a, b, p);
+            self.step_flows_in::<false>(nodes)
+        }
     }
 
     /// The pressure step for nodes `0..nodes` (a multiple of eight):
     /// `P_k ← P_k + (Δt/C_k)(U_k − U_{k+1}) − w_k`, where `w_k = Δt·v_k` is the wall's share.
     #[inline(always)]
     pub fn step_pressures(&mut self, nodes: usize) {
-        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        let (p, c, u, w) = (
-            &mut self.p[..nodes],
-            &self.c[..nodes],
-            &self.u[..=nodes],
-            &self.wall_w[..nodes],
-        );
-        #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
-        // SAFETY: every x86-64 CPU has SSE2.
+        // SAFETY: as in `step_flows`.
         unsafe {
-            sse2::pressures(p, c, u, w)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        pressure_kernel(p, c, u, w);
+            self.step_pressures_in::<false>(nodes)
+        }
     }
 
     /// The wall step for nodes `0..nodes`, every `Δt_w`, semi-implicit in the wall's own
@@ -479,6 +459,86 @@ impl Network {
     /// the pressure drop it causes per internal step.
     #[inline(always)]
     pub fn step_walls(&mut self, sc: &StepConstants, nodes: usize) {
+        #[allow(unsafe_code)]
+        // SAFETY: as in `step_flows`.
+        unsafe {
+            self.step_walls_in::<false>(sc, nodes)
+        }
+    }
+
+    /// [`Network::step_flows`] in the portable build of the loops (SSE2's lanes on x86-64, the
+    /// plain loop elsewhere) or, with `AVX2`, in AVX2's eight lanes: the same arithmetic in
+    /// the same order, so the same flows to the bit.
+    ///
+    /// # Safety
+    /// With `AVX2`, the CPU must have AVX2.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    pub(crate) unsafe fn step_flows_in<const AVX2: bool>(&mut self, nodes: usize) {
+        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
+        let (u, a, b, p) = (
+            &mut self.u[1..=nodes],
+            &self.alpha[1..=nodes],
+            &self.beta[1..=nodes],
+            &self.p[..=nodes],
+        );
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if AVX2 {
+            // SAFETY: the caller's contract.
+            unsafe { avx2::flows(u, a, b, p) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::flows(u, a, b, p)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        flow_kernel(u, a, b, p);
+    }
+
+    /// [`Network::step_pressures`], in the build of the loops chosen as in
+    /// [`Network::step_flows_in`].
+    ///
+    /// # Safety
+    /// With `AVX2`, the CPU must have AVX2.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    pub(crate) unsafe fn step_pressures_in<const AVX2: bool>(&mut self, nodes: usize) {
+        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
+        let (p, c, u, w) = (
+            &mut self.p[..nodes],
+            &self.c[..nodes],
+            &self.u[..=nodes],
+            &self.wall_w[..nodes],
+        );
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if AVX2 {
+            // SAFETY: the caller's contract.
+            unsafe { avx2::pressures(p, c, u, w) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::pressures(p, c, u, w)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        pressure_kernel(p, c, u, w);
+    }
+
+    /// [`Network::step_walls`], in the build of the loops chosen as in
+    /// [`Network::step_flows_in`].
+    ///
+    /// # Safety
+    /// With `AVX2`, the CPU must have AVX2.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    pub(crate) unsafe fn step_walls_in<const AVX2: bool>(
+        &mut self,
+        sc: &StepConstants,
+        nodes: usize,
+    ) {
         let (w, s, p, s0, on, k) = (
             &mut self.wall_w[..nodes],
             &mut self.wall_s[..nodes],
@@ -487,70 +547,19 @@ impl Network {
             &self.wall_on[..nodes],
             wall_constants(sc),
         );
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if AVX2 {
+            // SAFETY: the caller's contract.
+            unsafe { avx2::walls(w, s, p, s0, on, k) };
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
-        #[allow(unsafe_code)]
         // SAFETY: every x86-64 CPU has SSE2.
         unsafe {
             sse2::walls(w, s, p, s0, on, k)
         };
         #[cfg(not(target_arch = "x86_64"))]
         wall_kernel(w, s, p, s0, on, k);
-    }
-
-    /// [`Network::step_flows`] in AVX2's eight lanes: the same arithmetic in the same order,
-    /// so the same flows to the bit.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    #[allow(unsafe_code)]
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    pub(crate) unsafe fn step_flows_avx2(&mut self, nodes: usize) {
-        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        avx2::flows(
-            &mut self.u[1..=nodes],
-            &self.alpha[1..=nodes],
-            &self.beta[1..=nodes],
-            &self.p[..=nodes],
-        );
-    }
-
-    /// [`Network::step_pressures`] in AVX2's eight lanes, as [`Network::step_flows_avx2`].
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    #[allow(unsafe_code)]
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    pub(crate) unsafe fn step_pressures_avx2(&mut self, nodes: usize) {
-        debug_assert!(nodes.is_multiple_of(8) && nodes <= MAX_NODES);
-        avx2::pressures(
-            &mut self.p[..nodes],
-            &self.c[..nodes],
-            &self.u[..=nodes],
-            &self.wall_w[..nodes],
-        );
-    }
-
-    /// [`Network::step_walls`] in AVX2's eight lanes, as [`Network::step_flows_avx2`].
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    #[allow(unsafe_code)]
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    pub(crate) unsafe fn step_walls_avx2(&mut self, sc: &StepConstants, nodes: usize) {
-        avx2::walls(
-            &mut self.wall_w[..nodes],
-            &mut self.wall_s[..nodes],
-            &self.p[..nodes],
-            &self.offset[..nodes],
-            &self.wall_on[..nodes],
-            wall_constants(sc),
-        );
     }
 }
 

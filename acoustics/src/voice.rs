@@ -363,6 +363,8 @@ pub struct Voice {
     closing_dbeta: f32,
     /// The closing constriction junction's resistance at the last refresh, g/(s·cm⁴): its
     /// steady drop in the shifted variables ([`Network::set_dc_flow`]) is this times `U_dc`.
+    /// (`junction_r` holds it too; this copy keeps the lookup off the internal step, which is
+    /// cheaper on a Cortex-M4F.)
     closing_r: f32,
     /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
     /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
@@ -1299,16 +1301,11 @@ impl Voice {
             *b = (*b + self.closing_dbeta).max(0.0);
             closing = Some((j, udc * (*a * d.sc.loss + *b * self.closing_r - 1.0)));
         }
-        if AVX2 {
-            #[cfg(all(feature = "std", target_arch = "x86_64"))]
-            #[allow(unsafe_code)]
-            // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
-            unsafe {
-                self.net.step_flows_avx2(active)
-            };
-        } else {
-            self.net.step_flows(active);
-        }
+        #[allow(unsafe_code)]
+        // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
+        unsafe {
+            self.net.step_flows_in::<AVX2>(active)
+        };
         let net = &mut self.net;
         if let Some((j, error)) = closing {
             net.u[j] += error;
@@ -1347,25 +1344,18 @@ impl Voice {
             net.u[m] = un;
             self.nostril_inertance_flow = d.nostril.update(self.nostril_inertance_flow, un);
             self.nostril_flow_sum += un;
-            Self::step_pressures::<AVX2>(net, active);
+            #[allow(unsafe_code)]
+            // SAFETY: as for the flows.
+            unsafe {
+                net.step_pressures_in::<AVX2>(active)
+            };
             net.p[pn] -= net.c[pn] * net.u[ns];
         } else {
-            Self::step_pressures::<AVX2>(net, active);
-        }
-    }
-
-    /// The pressure step of [`Voice::substep`], in the portable or the AVX2 instantiation.
-    #[inline(always)]
-    fn step_pressures<const AVX2: bool>(net: &mut Network, nodes: usize) {
-        if AVX2 {
-            #[cfg(all(feature = "std", target_arch = "x86_64"))]
             #[allow(unsafe_code)]
-            // SAFETY: as in `substep`.
+            // SAFETY: as for the flows.
             unsafe {
-                net.step_pressures_avx2(nodes)
+                net.step_pressures_in::<AVX2>(active)
             };
-        } else {
-            net.step_pressures(nodes);
         }
     }
 
@@ -1494,16 +1484,12 @@ impl Voice {
             self.substep::<AVX2>();
         }
         if self.wall_countdown == 0 {
-            if AVX2 {
-                #[cfg(all(feature = "std", target_arch = "x86_64"))]
-                #[allow(unsafe_code)]
-                // SAFETY: as in `substep`.
-                unsafe {
-                    self.net.step_walls_avx2(&self.d.sc, self.active_nodes)
-                };
-            } else {
-                self.net.step_walls(&self.d.sc, self.active_nodes);
-            }
+            #[allow(unsafe_code)]
+            // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
+            unsafe {
+                self.net
+                    .step_walls_in::<AVX2>(&self.d.sc, self.active_nodes)
+            };
             self.wall_countdown = self.d.wall_every;
         }
         self.wall_countdown -= 1;

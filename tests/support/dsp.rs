@@ -1,46 +1,12 @@
-//! Small signal-analysis helpers for tests: an FFT, levels, spectral moments.
+//! Small signal-analysis helpers for tests: power spectra (by the spectrogram's FFT), levels,
+//! spectral moments.
 //!
 //! Include it with `#[path = "support/dsp.rs"] mod dsp;`.
 
 #![allow(dead_code)]
 
 use std::f64::consts::PI;
-
-/// In-place radix-2 FFT of `re`/`im` (length a power of two).
-pub fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    assert!(n.is_power_of_two() && im.len() == n);
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        let ang = -2.0 * PI / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                let (s, c) = (ang * k as f64).sin_cos();
-                let (a, b) = (start + k, start + k + len / 2);
-                let tr = re[b] * c - im[b] * s;
-                let ti = re[b] * s + im[b] * c;
-                re[b] = re[a] - tr;
-                im[b] = im[a] - ti;
-                re[a] += tr;
-                im[a] += ti;
-            }
-        }
-        len <<= 1;
-    }
-}
+use tractus::synth::stft::fft;
 
 /// Power spectrum of `x` zero-padded to `n` (a power of two): `(frequencies Hz, |X|²)` for the
 /// bins `0..=n/2`, with an optional Hann window.

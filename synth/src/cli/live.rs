@@ -123,7 +123,6 @@ pub fn run(args: &Args) -> Result<()> {
     use crate::engine::EngineSettings;
     use crate::realtime::{self, device::Output};
     use std::io::{BufRead, IsTerminal};
-    use std::time::Duration;
 
     let request = args.device.request()?;
     let output = Output::open_default(&request)?;
@@ -151,19 +150,7 @@ pub fn run(args: &Args) -> Result<()> {
         }
         controls.collect();
     }
-    let stall = Duration::from_secs(2);
-    let sent = controls.utterances_sent();
-    controls.wait_until(|s| s.utterances_ended >= sent, stall)?;
-    controls.drain(0.1, stall)?;
-    controls.stop()?;
-    controls.wait_until(|s| s.stopped, stall)?;
-    drop(playing);
-    controls.collect();
-    eprintln!(
-        "tractus: {}",
-        crate::cli::play::report(&controls.stats(), settings.sample_rate_hz)
-    );
-    Ok(())
+    crate::cli::play::finish(controls, playing, settings.sample_rate_hz)
 }
 
 /// Carries out one command (not `quit` or `help`).

@@ -11,3 +11,22 @@ pub mod render;
 pub mod say;
 pub mod score;
 pub mod vowel;
+
+/// `v` if it is a number within `range` (inclusive), else a usage error naming `flag`, the
+/// value and the range in `unit`.
+pub(crate) fn in_range(
+    flag: &str,
+    v: f32,
+    range: [f32; 2],
+    unit: &str,
+) -> crate::error::Result<f32> {
+    if v.is_finite() && v >= range[0] && v <= range[1] {
+        Ok(v)
+    } else {
+        let msg = format!(
+            "{flag} {v}: must be within {} to {} {unit}",
+            range[0], range[1]
+        );
+        Err(crate::error::Error::Usage(msg.trim_end().to_string()))
+    }
+}

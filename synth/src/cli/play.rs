@@ -100,7 +100,6 @@ pub fn run(args: &Args) -> Result<()> {
     use crate::engine::EngineSettings;
     use crate::realtime::{self, device::Output};
     use crate::{phonemes, score_file};
-    use std::time::Duration;
     use tractus_core::LIBRARY;
 
     let request = args.device.request()?;
@@ -124,18 +123,28 @@ pub fn run(args: &Args) -> Result<()> {
     controls.speak(score)?;
     eprintln!("tractus: playing {what} on {output}");
     let playing = output.start(renderer)?;
-    let stall = Duration::from_secs(2);
-    controls.wait_until(|s| s.utterances_ended >= 1, stall)?;
+    finish(controls, playing, settings.sample_rate_hz)
+}
+
+/// Ends a stream (`tractus play`, `tractus live`): waits until every utterance sent has been
+/// said and the device has played what it holds, stops the renderer, closes the stream and
+/// prints the end-of-stream line.
+#[cfg(feature = "audio")]
+pub fn finish(
+    mut controls: crate::realtime::Controls,
+    playing: crate::realtime::device::Playing,
+    sample_rate_hz: u32,
+) -> Result<()> {
+    let stall = std::time::Duration::from_secs(2);
+    let sent = controls.utterances_sent();
+    controls.wait_until(|s| s.utterances_ended >= sent, stall)?;
     // Let the device play what it holds before the stream closes.
     controls.drain(0.1, stall)?;
     controls.stop()?;
     controls.wait_until(|s| s.stopped, stall)?;
     drop(playing);
     controls.collect();
-    eprintln!(
-        "tractus: {}",
-        report(&controls.stats(), settings.sample_rate_hz)
-    );
+    eprintln!("tractus: {}", report(&controls.stats(), sample_rate_hz));
     Ok(())
 }
 

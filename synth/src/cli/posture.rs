@@ -22,6 +22,7 @@
 //! Bad input (an unknown muscle, a value out of range, a non-number) is refused before any
 //! simulation with a message that lists what is valid, exit code 2, and no file is written.
 
+use super::in_range;
 use crate::error::{Error, Result};
 use crate::{area_csv, midsagittal, output};
 use clap::Args as ClapArgs;
@@ -136,17 +137,6 @@ pub fn parse_shift(arg: &str) -> Result<(Muscle, f32)> {
         )));
     }
     Ok((muscle, delta))
-}
-
-fn in_range(flag: &str, v: f32, range: [f32; 2], unit: &str) -> Result<f32> {
-    if v.is_finite() && v >= range[0] && v <= range[1] {
-        Ok(v)
-    } else {
-        Err(Error::Usage(format!(
-            "{flag} {v}: must be within {} to {} {unit}",
-            range[0], range[1]
-        )))
-    }
 }
 
 /// The command the arguments ask for, checked.

@@ -9,6 +9,7 @@
 //! WAV scale: full scale is [`FULL_SCALE_PA`] of sound pressure at 1 m; a louder render is scaled
 //! down to fit, and the command says so on stderr.
 
+use super::in_range;
 use crate::error::{Error, Result};
 use crate::vowel::{VowelSettings, render};
 use crate::{area_csv, output};
@@ -82,21 +83,11 @@ pub struct Args {
     pub return_phase_ms: f32,
 }
 
-fn within(name: &str, v: f32, lo: f32, hi: f32, unit: &str) -> Result<()> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(Error::Usage(format!(
-            "{name} {v}{unit} is out of range: expected {lo}..={hi}{unit}"
-        )))
-    }
-}
-
 impl Args {
     /// The render settings, after checking every value.
     pub fn settings(&self) -> Result<VowelSettings> {
-        within("--duration", self.duration, 0.05, 60.0, " s")?;
-        within("--f0", self.f0, 50.0, 500.0, " Hz")?;
+        in_range("--duration", self.duration, [0.05, 60.0], "s")?;
+        in_range("--f0", self.f0, [50.0, 500.0], "Hz")?;
         let rate = match self.rate {
             16_000 | 22_050 | 44_100 | 48_000 => self.rate as u32,
             r => {
@@ -105,10 +96,10 @@ impl Args {
                 )));
             }
         };
-        within("--lung-pressure", self.lung_pressure, 0.0, 3000.0, " Pa")?;
-        within("--nasal-coupling", self.nasal_coupling, 0.0, 5.0, " cm²")?;
-        within("--open-quotient", self.open_quotient, 0.3, 0.9, "")?;
-        within("--return-phase", self.return_phase_ms, 0.0, 5.0, " ms")?;
+        in_range("--lung-pressure", self.lung_pressure, [0.0, 3000.0], "Pa")?;
+        in_range("--nasal-coupling", self.nasal_coupling, [0.0, 5.0], "cm²")?;
+        in_range("--open-quotient", self.open_quotient, [0.3, 0.9], "")?;
+        in_range("--return-phase", self.return_phase_ms, [0.0, 5.0], "ms")?;
         Ok(VowelSettings {
             duration_s: self.duration,
             f0_hz: self.f0,

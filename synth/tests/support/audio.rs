@@ -46,27 +46,9 @@ pub fn run_in_child(test: &str, sink: &Path) {
     );
 }
 
-/// A scratch directory, removed again when the test ends.
-pub struct Scratch(pub PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-pub fn scratch_dir(test: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("tractus-audio-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    Scratch(dir)
-}
+#[path = "cli.rs"]
+mod cli;
+pub use cli::scratch_dir;
 
 /// Little-endian f32 samples of a raw file.
 pub fn read_f32(path: &Path) -> Vec<f32> {
