@@ -122,9 +122,13 @@ pub const MAX_SEGMENTS_PER_QUERY: usize = 12;
 ///
 /// The search examines the segments `hint − 2 ..= hint + 2` and walks on in the direction of
 /// decreasing distance, at most [`MAX_SEGMENTS_PER_QUERY`] segments in all. Points whose nearest
-/// point is an end of the wall (beyond its open ends) give `None`: they cannot be in contact.
+/// point is an end of the wall (beyond its open ends) give `None`: they cannot be in contact. A
+/// wall whose last point repeats its first is closed (a solid, its inside on the right): it has
+/// no ends, and its first point is a vertex like any other (the local search does not wrap
+/// around it; [`nearest_robust`] falls back to the full search).
 pub fn nearest(wall: &[[f32; 2]], p: [f32; 2], hint: usize) -> Option<Nearest> {
     let nseg = wall.len() - 1;
+    let closed = wall[0] == wall[nseg];
     let hint = hint.min(nseg - 1);
     let lo = hint.saturating_sub(2);
     let hi = (hint + 2).min(nseg - 1);
@@ -155,7 +159,7 @@ pub fn nearest(wall: &[[f32; 2]], p: [f32; 2], hint: usize) -> Option<Nearest> {
         examined += 1;
     }
     let (d2, t, k) = best;
-    if (k == 0 && t <= 0.0) || (k == nseg - 1 && t >= 1.0) {
+    if !closed && ((k == 0 && t <= 0.0) || (k == nseg - 1 && t >= 1.0)) {
         return None;
     }
     let (a, b) = (wall[k], wall[k + 1]);
@@ -170,10 +174,11 @@ pub fn nearest(wall: &[[f32; 2]], p: [f32; 2], hint: usize) -> Option<Nearest> {
         (seg_normal, if side >= 0.0 { 1.0 } else { -1.0 })
     } else {
         let v = if t <= 0.0 { k } else { k + 1 };
-        let other = if t <= 0.0 {
-            k.checked_sub(1)
-        } else {
-            (k + 1 < nseg).then_some(k + 1)
+        let other = match (t <= 0.0, closed) {
+            (true, false) => k.checked_sub(1),
+            (true, true) => Some(k.checked_sub(1).unwrap_or(nseg - 1)),
+            (false, false) => (k + 1 < nseg).then_some(k + 1),
+            (false, true) => Some((k + 1) % nseg),
         };
         let mut pn = seg_normal;
         if let Some(o) = other {
@@ -200,10 +205,27 @@ pub fn nearest(wall: &[[f32; 2]], p: [f32; 2], hint: usize) -> Option<Nearest> {
 }
 
 /// [`nearest`] from `hint`, falling back to a full search when the local search ends at an open
-/// end of the wall (a local minimum of the distance, or a stale hint): bounded work, and never a
-/// penetration missed for want of a good hint.
-pub fn nearest_robust(wall: &[[f32; 2]], p: [f32; 2], hint: usize) -> Option<Nearest> {
-    nearest(wall, p, hint).or_else(|| nearest(wall, p, nearest_segment(wall, p)))
+/// end of the wall or finds the wall farther than `near_mm` on either side: bounded work, and
+/// never a penetration missed, nor one invented, for want of a good hint.
+///
+/// The local search follows the distance downhill from the hint, so on a wall that folds back
+/// it can stop at a local minimum far from the part of the wall the point is at. A point lying
+/// against the pharyngeal wall, with its hint left among the arytenoids (the wall runs down the
+/// pharynx into the valley before them and up again), finds them 19 mm away and would be let
+/// off the contact search; a point in front of the lower incisor's labial face, with its hint
+/// on the lingual face, finds itself 20 mm behind that face, "inside" the tooth. A result
+/// within `near_mm` of the wall is a wall the point is actually at and is kept; a farther one
+/// is confirmed by the full search.
+pub fn nearest_robust(
+    wall: &[[f32; 2]],
+    p: [f32; 2],
+    hint: usize,
+    near_mm: f32,
+) -> Option<Nearest> {
+    match nearest(wall, p, hint) {
+        Some(q) if q.distance_mm.abs() <= near_mm => Some(q),
+        _ => nearest(wall, p, nearest_segment(wall, p)),
+    }
 }
 
 /// Full search for the nearest segment (used to seed the hints).
@@ -270,5 +292,81 @@ mod tests {
         let w: [[f32; 2]; 20] = core::array::from_fn(|i| [60.0 - 5.0 * i as f32, 0.0]);
         let n = nearest(&w, [-20.0, -1.0], 8).unwrap();
         assert!((n.distance_mm - 1.0).abs() < 1e-5, "{n:?}");
+    }
+
+    #[test]
+    fn a_stale_hint_on_a_folded_wall_still_finds_the_penetration() {
+        // A wall down a long straight face, into a valley and up a short one, free side (left)
+        // towards +x: like the pharynx running down to the arytenoids. A point just inside the
+        // long face, with its hint on the short face, is a local minimum of the short face's
+        // distance far from the truth.
+        let w = [
+            [0.0, 60.0],
+            [0.0, 40.0],
+            [0.0, 20.0],
+            [0.0, 0.0],
+            [6.0, 5.0],
+            [10.0, 12.0],
+            [12.0, 16.0],
+            [14.0, 14.0],
+            [16.0, 10.0],
+        ];
+        let p = [-0.6, 30.0];
+        let local = nearest(&w, p, 6).unwrap();
+        assert!(local.distance_mm > 10.0, "{local:?}");
+        let q = nearest_robust(&w, p, 6, 2.0).unwrap();
+        assert!((q.distance_mm + 0.6).abs() < 1e-5, "{q:?}");
+        assert_eq!(q.segment, 1);
+        // Near the wall, the local answer stands (no full search needed).
+        let q = nearest_robust(&w, [11.0, 15.0], 6, 2.0).unwrap();
+        assert_eq!(q.segment, nearest_segment(&w, [11.0, 15.0]));
+    }
+
+    #[test]
+    fn a_closed_wall_has_no_ends() {
+        // A square, its inside on the right (clockwise in y-up axes), the first point repeated.
+        let w = [
+            [0.0, 0.0],
+            [0.0, 10.0],
+            [10.0, 10.0],
+            [10.0, 0.0],
+            [0.0, 0.0],
+        ];
+        // Beyond the first point, outside: an open wall would say "no contact" here.
+        let q = nearest(&w, [-1.0, -1.0], 0).unwrap();
+        assert!((q.distance_mm - 2f32.sqrt()).abs() < 1e-5, "{q:?}");
+        // Just inside, near the first point: a penetration, seen from either side of it (the
+        // local search does not wrap, so from the last segment it is that segment's depth).
+        let q = nearest(&w, [0.5, 0.6], 0).unwrap();
+        assert!((q.distance_mm + 0.5).abs() < 1e-5, "{q:?}");
+        let q = nearest(&w, [0.5, 0.6], 3).unwrap();
+        assert!((q.distance_mm + 0.6).abs() < 1e-5, "{q:?}");
+        // Below the closing segment's middle, outside.
+        let q = nearest_robust(&w, [5.0, -3.0], 1, 2.0).unwrap();
+        assert!(
+            (q.distance_mm - 3.0).abs() < 1e-5 && q.segment == 3,
+            "{q:?}"
+        );
+    }
+
+    #[test]
+    fn a_stale_hint_on_a_thin_tooth_does_not_invent_a_penetration() {
+        // A tooth 6 mm thick, its air on the left: up the lingual face (x = 0), across the
+        // edge, down the labial face (x = 6). A point 8 mm in front of the labial face, with its
+        // hint at the lingual face's foot, is behind the lingual face: 14 mm "inside" the tooth.
+        let w = [
+            [0.0, 0.0],
+            [0.0, 20.0],
+            [0.0, 40.0],
+            [3.0, 43.0],
+            [6.0, 40.0],
+            [6.0, 20.0],
+            [6.0, 0.0],
+        ];
+        let p = [14.0, 10.0];
+        let local = nearest(&w, p, 0).unwrap();
+        assert!(local.distance_mm < -10.0, "{local:?}");
+        let q = nearest_robust(&w, p, 0, 2.0).unwrap();
+        assert!((q.distance_mm - 8.0).abs() < 1e-5, "{q:?}");
     }
 }

@@ -26,9 +26,12 @@
 //!    `s = s₀ − dt Σ|g_i|²/m_i · F(l + dt s, s)` ([`LambdaModel::implicit_force`], a bracketed
 //!    Newton iteration warm-started from the last step), fibre after fibre;
 //! 5. resolves contact of the tongue outline with the outer wall (upper incisor, palate, velum,
-//!    pharynx) and the lower incisor node by node along the wall normal, with a linearised
-//!    backward-Euler Marhefka–Orin penalty ([`crate::contact`]) and optional friction; a broad
-//!    phase skips nodes that cannot have reached a wall since they were last found far from it;
+//!    pharynx) and the lower incisor (a solid, closed across its root) node by node along the
+//!    wall normal, with a linearised backward-Euler Marhefka–Orin penalty ([`crate::contact`])
+//!    and optional friction; a broad phase skips nodes that cannot have reached a wall since a
+//!    full search last found them far from it (by how far the node's judged position and the
+//!    incisor have moved since, not by the node's velocity, which misses what the
+//!    incompressibility projection and the jaw's held nodes do to it);
 //! 6. advances positions, projects them back onto the per-element rest areas
 //!    (incompressibility; a node near a wall is never pushed into it), corrects the velocities
 //!    by the projection over `dt`, and keeps the projection's multipliers as the next step's
@@ -42,10 +45,10 @@
 //! mechanics step. Nothing in `step` allocates, panics or returns an error: all checks happen
 //! in [`Plant::new`].
 //!
-//! Cost, measured by `scripts/callgrind-budget.sh plant 800`: about 34.5 M instructions per
-//! simulated second (782 per audio sample at 44.1 kHz) for plant and geometry together. The
-//! plant is 28 KB (its state, [`PlantState`], 1.5 KB): the fibres' points and nodes sit in
-//! shared pools rather than in per-fibre arrays of the longest chain's size.
+//! Cost, measured by `scripts/callgrind-budget.sh plant 800` (a gate in CI): about 33.5 M
+//! instructions per simulated second (760 per audio sample at 44.1 kHz) for plant and geometry
+//! together. The plant is 28 KB (its state, [`PlantState`], 1.8 KB): the fibres' points and
+//! nodes sit in shared pools rather than in per-fibre arrays of the longest chain's size.
 //!
 //! Units: mm, s, N; λ in mm, angles in degrees, port area in cm².
 
@@ -64,8 +67,6 @@ use crate::tongue::{FLOOR_NODES, TissueParams, TongueModel, is_held};
 
 /// Number of nodes in the tongue outline ([`OUTLINE`]).
 pub const OUTLINE_LEN: usize = OUTLINE.len();
-/// Outline positions (from the front of the floor of the mouth) that may touch the lower incisor.
-const INCISOR_CONTACTS: usize = COLS + 4;
 
 /// Parameters of the plant, fixed at construction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -214,9 +215,13 @@ pub struct PlantState {
     pub max_penetration_mm: f32,
     /// Frames since the last mechanics step.
     phase: u32,
-    /// Lower bound of each outline node's distance to the outer wall beyond the contact band,
-    /// mm (≤ 0: query it this sub-step).
-    wall_slack_mm: [f32; OUTLINE_LEN],
+    /// Lower bound of each outline node's distance beyond the contact band to the outer wall
+    /// and to the lower incisor, mm, as of its last query (≤ 0: query it this sub-step).
+    slack_mm: [[f32; 2]; OUTLINE_LEN],
+    /// Where each outline node's contact was last judged (its predicted position), mm.
+    judged_mm: [[f32; 2]; OUTLINE_LEN],
+    /// The jaw's motion at the last mechanics step: how far the incisor has moved since.
+    last_jaw: Rigid,
     /// Search hints: nearest outer-wall and lower-incisor segment per outline node.
     hints: [[u8; 2]; OUTLINE_LEN],
     /// The last command, clamped.
@@ -255,8 +260,8 @@ pub struct Plant {
     fibres_per_muscle: PerMuscle<f32>,
     /// [`LambdaModel::max_shortening_rate`], 1/s.
     shortening_limit: f32,
-    /// Lower incisor's lingual face, from the floor up to the edge (free side on the left).
-    incisor_wall: [[f32; 2]; MAX_CONTOUR],
+    /// The lower incisor at the rest jaw, reversed and closed across its root (air on the left).
+    incisor_wall: [[f32; 2]; MAX_CONTOUR + 1],
     /// Outer wall for contact: the upper incisor's labial face, then [`Speaker::outer_wall`].
     outer_contact: [[f32; 2]; 2 * MAX_CONTOUR],
     outer_len: usize,
@@ -448,14 +453,18 @@ impl Plant {
         }
         // Contact walls, each with the air on its left. The lower incisor: the whole tooth
         // reversed (lingual face up to the edge, then the labial face down), so the tongue meets
-        // its edge from any side. The outer wall: the upper incisor's labial face down to the
-        // edge, then the outer wall proper (lingual face, palate, velum, pharynx).
+        // its edge from any side, and closed across its root into a solid: a tongue node below
+        // the root is outside it, and the tooth moving with the jaw meets it continuously
+        // rather than swallowing it from an open end. The outer wall: the upper incisor's
+        // labial face down to the edge, then the outer wall proper (lingual face, palate,
+        // velum, pharynx).
         let li = speaker.lower_incisor.points();
-        let mut incisor_wall = [[0.0; 2]; MAX_CONTOUR];
-        let incisor_len = li.len();
+        let mut incisor_wall = [[0.0; 2]; MAX_CONTOUR + 1];
         for (i, p) in li.iter().rev().enumerate() {
             incisor_wall[i] = *p;
         }
+        incisor_wall[li.len()] = incisor_wall[0];
+        let incisor_len = li.len() + 1;
         let labial = speaker.upper_incisor_labial.points();
         let outer = speaker.outer_wall.points();
         let mut outer_contact = [[0.0; 2]; 2 * MAX_CONTOUR];
@@ -484,7 +493,9 @@ impl Plant {
             pressure_n_per_mm: [0.0; ELEMENTS],
             max_penetration_mm: 0.0,
             phase: 0,
-            wall_slack_mm: [0.0; OUTLINE_LEN],
+            slack_mm: [[0.0; 2]; OUTLINE_LEN],
+            judged_mm: OUTLINE.map(|n| x0[n]),
+            last_jaw: Articulators::rest(cmd.lip_aperture_mm).jaw_motion(speaker.condyle_mm),
             hints,
             cmd,
             time_s: 0.0,
@@ -540,7 +551,9 @@ impl Plant {
         s.contact_incisor = [false; OUTLINE_LEN];
         s.max_penetration_mm = 0.0;
         s.pressure_n_per_mm = [0.0; ELEMENTS];
-        s.wall_slack_mm = [0.0; OUTLINE_LEN];
+        s.slack_mm = [[0.0; 2]; OUTLINE_LEN];
+        s.judged_mm = OUTLINE.map(|n| x0[n]);
+        s.last_jaw = s.art.jaw_motion(self.speaker.condyle_mm);
         s.phase = 0;
         s.time_s = 0.0;
         for (i, &n) in OUTLINE.iter().enumerate() {
@@ -948,32 +961,43 @@ impl Plant {
         // 5. Contact, node by node along the wall normal.
         let cp = &self.params.contact;
         let wall = &self.outer_contact[..self.outer_len];
-        let mut inc = [[0.0f32; 2]; MAX_CONTOUR];
+        let mut inc = [[0.0f32; 2]; MAX_CONTOUR + 1];
+        // How far the incisor has moved since the last step (its farthest point, L1).
+        let mut inc_travel = 0.0f32;
         for i in 0..self.incisor_len {
             inc[i] = jaw.apply(self.incisor_wall[i]);
+            let was = st.last_jaw.apply(self.incisor_wall[i]);
+            inc_travel = inc_travel.max((inc[i][0] - was[0]).abs() + (inc[i][1] - was[1]).abs());
         }
+        st.last_jaw = jaw;
         let inc = &inc[..self.incisor_len];
         // Signed distances at the predicted positions.
         let mut near = [[None; 2]; OUTLINE_LEN];
         let mut pred = [[0.0f32; 2]; OUTLINE_LEN];
         for (i, &n) in OUTLINE.iter().enumerate() {
             pred[i] = [st.x[n][0] + dt * st.v[n][0], st.x[n][1] + dt * st.v[n][1]];
-            let h = st.hints[i];
-            // Broad phase: a node known to be farther from the outer wall than the contact
-            // band, by more than it can have travelled since, is not queried.
-            let travel = 2.0 * dt * (st.v[n][0].abs() + st.v[n][1].abs());
-            st.wall_slack_mm[i] -= travel;
-            if st.wall_slack_mm[i] <= 0.0 && !is_held(n) {
-                near[i][0] = contact::nearest_robust(wall, pred[i], h[0] as usize);
-                if let Some(q) = near[i][0] {
-                    st.hints[i][0] = q.segment as u8;
-                    st.wall_slack_mm[i] = q.distance_mm - CONTACT_BAND_MM;
+            // Broad phase: a node known to be farther from a wall than the contact band, by
+            // more than it (and the incisor with the jaw) has moved since, is not queried. Only
+            // a full search's answer lets a node be skipped: the local search from the hint can
+            // stop at a fold of the wall far from the part the node is at.
+            let travel =
+                (pred[i][0] - st.judged_mm[i][0]).abs() + (pred[i][1] - st.judged_mm[i][1]).abs();
+            st.judged_mm[i] = pred[i];
+            for (w, (contour, moved)) in [(wall, travel), (inc, travel + inc_travel)]
+                .into_iter()
+                .enumerate()
+            {
+                st.slack_mm[i][w] -= moved;
+                // The held nodes move with the jaw and the hyoid; only their touching the
+                // incisor is flagged.
+                if st.slack_mm[i][w] > 0.0 || w == 0 && is_held(n) {
+                    continue;
                 }
-            }
-            if i < INCISOR_CONTACTS {
-                near[i][1] = contact::nearest_robust(inc, pred[i], h[1] as usize);
-                if let Some(q) = near[i][1] {
-                    st.hints[i][1] = q.segment as u8;
+                let h = st.hints[i][w] as usize;
+                near[i][w] = contact::nearest_robust(contour, pred[i], h, CONTACT_BAND_MM);
+                if let Some(q) = near[i][w] {
+                    st.hints[i][w] = q.segment as u8;
+                    st.slack_mm[i][w] = q.distance_mm - CONTACT_BAND_MM;
                 }
             }
         }
@@ -1063,21 +1087,15 @@ impl Plant {
             if is_held(n) {
                 continue;
             }
-            // How far the node ended from where its contact was judged; a node that was
-            // farther from the outer wall than that (beyond the band) cannot be in it.
-            let moved = (st.x[n][0] - pred[i][0]).abs() + (st.x[n][1] - pred[i][1]).abs();
-            let clear = st.wall_slack_mm[i] + CONTACT_BAND_MM + MAX_PENETRATION_MM > moved;
-            let h = st.hints[i];
-            let nw = if i < INCISOR_CONTACTS { 2 } else { 1 };
-            for k in 0..nw {
-                if k == 0 && clear {
+            for (w, contour) in [wall, inc].into_iter().enumerate() {
+                // How far the node ended from where its contact was judged; a node that was
+                // farther from the wall than that (beyond the band) cannot be in it.
+                let moved = (st.x[n][0] - pred[i][0]).abs() + (st.x[n][1] - pred[i][1]).abs();
+                if st.slack_mm[i][w] + CONTACT_BAND_MM + MAX_PENETRATION_MM > moved {
                     continue;
                 }
-                let q = if k == 0 {
-                    contact::nearest_robust(wall, st.x[n], h[0] as usize)
-                } else {
-                    contact::nearest(inc, st.x[n], h[1] as usize)
-                };
+                let h = st.hints[i][w] as usize;
+                let q = contact::nearest_robust(contour, st.x[n], h, CONTACT_BAND_MM);
                 if let Some(q) = q
                     && q.distance_mm < -MAX_PENETRATION_MM
                 {
