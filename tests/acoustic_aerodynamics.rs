@@ -6,6 +6,8 @@
 
 #[path = "support/dsp.rs"]
 mod dsp;
+#[path = "support/props.rs"]
+mod props;
 
 use proptest::prelude::*;
 use tractus::acoustics::{Voice, VoiceParams};
@@ -302,7 +304,7 @@ fn the_avx2_loop_is_used_where_the_cpu_has_it() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(props::cases(64)))]
 
     /// The AVX2 and the portable sample loops give the same samples to the bit, for any
     /// sequence of shapes (closures, nasal ports) and phonations at every sample rate.

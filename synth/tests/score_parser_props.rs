@@ -8,6 +8,8 @@
 
 #[path = "support/postures.rs"]
 mod postures;
+#[path = "../../tests/support/props.rs"]
+mod props;
 #[path = "support/score_check.rs"]
 mod score_check;
 
@@ -217,7 +219,7 @@ fn transition() -> impl Strategy<Value = f64> {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 300,
+        cases: props::cases(300),
         failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
             "tests/score_parser_props.proptest-regressions",
         ))),
