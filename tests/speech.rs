@@ -378,11 +378,13 @@ fn fricative(text: &str) -> (f64, f64, f64) {
         .expect("no fricative constriction");
     let mid = 0.5 * (run.0 + run.1);
     let x = u.span(mid - 0.05, mid + 0.05);
-    let centroid = dsp::centroid(x, FS as f64);
+    let centroid = dsp::centroid(x, FS as f64, 20.0, 0.5 * FS as f64);
+    // Close to the band of studies of fricatives recorded at 22 kHz, above the voice bar.
+    let centroid_11k = dsp::centroid(x, FS as f64, 500.0, 11_025.0);
     let high = dsp::fraction_above(x, FS as f64, 2000.0);
     let closure_free = run.1 - run.0;
     println!(
-        "[{text}] constriction {:.0} ms, centroid {centroid:.0} Hz, {:.0} % above 2 kHz",
+        "[{text}] constriction {:.0} ms, centroid {centroid:.0} Hz (0.5–11 kHz: {centroid_11k:.0} Hz), {:.0} % above 2 kHz",
         1e3 * closure_free,
         100.0 * high
     );

@@ -98,13 +98,13 @@ pub fn fraction_above(x: &[f32], fs: f64, f_hz: f64) -> f64 {
     high / total
 }
 
-/// Spectral centroid of `x`, Hz (DC excluded).
-pub fn centroid(x: &[f32], fs: f64) -> f64 {
+/// Spectral centroid of `x` over the band `(lo_hz, hi_hz]`, Hz.
+pub fn centroid(x: &[f32], fs: f64, lo_hz: f64, hi_hz: f64) -> f64 {
     let n = x.len().next_power_of_two();
     let (f, p) = power_spectrum(x, fs, n, true);
     let (mut num, mut den) = (0.0, 0.0);
     for (f, p) in f.iter().zip(&p) {
-        if *f > 20.0 {
+        if *f > lo_hz && *f <= hi_hz {
             num += f * p;
             den += p;
         }
