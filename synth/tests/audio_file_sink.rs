@@ -263,10 +263,19 @@ fn tractus_live_speaks_the_commands_it_reads() {
     let left: Vec<f32> = x.iter().step_by(2).copied().collect();
     let aka = offline(&phonemes::score("aka", &LIBRARY).unwrap(), 22_050);
     let iki = offline(&phonemes::score("iki", &LIBRARY).unwrap(), 22_050);
-    assert!(left.len() >= aka.len() + iki.len());
-    assert_eq!(&left[..aka.len()], &aka[..]);
+    // The stream runs before the first line is read: silence (exact zeros) until it is, for as
+    // many buffers as the machine's load makes that take. The utterance then starts whole.
+    let heard = left
+        .iter()
+        .position(|v| *v != 0.0)
+        .expect("nothing was said");
+    let leading = aka.iter().position(|v| *v != 0.0).unwrap();
+    assert!(heard >= leading, "sound before the first command");
+    let begin = heard - leading;
+    assert!(left.len() >= begin + aka.len() + iki.len());
+    assert_eq!(&left[begin..begin + aka.len()], &aka[..]);
     let rms = |v: &[f32]| (v.iter().map(|a| a * a).sum::<f32>() / v.len() as f32).sqrt();
-    let second = &left[aka.len()..aka.len() + iki.len()];
+    let second = &left[begin + aka.len()..begin + aka.len() + iki.len()];
     assert!(
         rms(second) > 0.3 * rms(&iki),
         "[iki] after [aka]: rms {} vs {} offline",
