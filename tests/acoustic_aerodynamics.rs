@@ -383,3 +383,37 @@ fn a_closure_grazing_the_velum_does_not_make_the_nasal_branch_click() {
     println!("flicker at the velum: peak {oral:.3} Pa with the port closed, {nasal:.3} Pa open");
     assert!(nasal < 6.0 * oral, "{nasal} Pa against {oral} Pa");
 }
+
+#[test]
+fn a_port_sliding_along_the_grid_as_the_tract_lengthens_does_not_click() {
+    // The velum stays at its distance from the glottis while the tract lengthens by 4 % (the
+    // larynx lowering, the lips protruding), so its place on the internal grid of a fixed
+    // number of sections moves by about a node. The port open, the vowel must stay as smooth
+    // as at either fixed length: the largest sample-to-sample step no more than 1.5 times the
+    // larger of theirs (a port jumping from node to node made steps twice that).
+    let stretched = |s: f32| {
+        let mut af = AreaFunction::neutral();
+        for k in 0..af.len() {
+            let a = af.areas_cm2()[k];
+            af.set_section(k, a, af.lengths_cm()[k] * s).unwrap();
+        }
+        af.set_nasal_coupling_cm2(1.0).unwrap();
+        af
+    };
+    let largest_step = |scale: &dyn Fn(f32) -> f32| {
+        let mut v = voice();
+        let (y, _) = render(&mut v, 0.6, |t| (stretched(scale(t)), modal()));
+        assert!(y.iter().all(|x| x.is_finite()));
+        y.windows(2)
+            .skip((0.1 * FS as f32) as usize)
+            .fold(0.0f32, |m, w| m.max((w[1] - w[0]).abs()))
+    };
+    let short = largest_step(&|_| 1.0);
+    let long = largest_step(&|_| 1.04);
+    let sliding = largest_step(&|t| 1.0 + 0.04 * ((t - 0.1) / 0.4).clamp(0.0, 1.0));
+    println!("largest step: {short:.4} Pa short, {long:.4} Pa long, {sliding:.4} Pa sliding");
+    assert!(
+        sliding <= 1.5 * short.max(long),
+        "{sliding} Pa against {short} and {long} Pa"
+    );
+}

@@ -15,8 +15,10 @@
 //!                                         └────────────── port ──────────┘
 //! ```
 //! Node `k` has junction `k` on its upstream side and `k + 1` downstream. Node 0 is the lungs,
-//! a pressure source. The glottal, lip, port and nostril junctions are special: the caller computes them (glottal flow equation,
-//! radiation loads, the port between a mid-tract oral node and the first nasal node).
+//! a pressure source. The glottal, lip, port and nostril junctions are special: the caller
+//! computes them (glottal flow equation, radiation loads, the port between the first nasal node
+//! and the oral tract at the velum, shared by the two oral nodes around it in proportion to its
+//! place between them).
 //!
 //! **Resampling.** Any input area function is resampled onto `N` uniform internal sections of
 //! `Δx = L/N`, with `Δx ≥ cΔt` (the Courant limit of the scheme). Each node's compliance uses the

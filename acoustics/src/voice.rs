@@ -306,12 +306,14 @@ fn opening(x: f32) -> f32 {
 /// Where the constriction and the port are on the internal grid. A new shape's places take effect
 /// at the next coefficient refresh, together with the coefficients they go with (a port moved
 /// onto a node whose coefficients are still the old shape's could break the stability bound).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Places {
     constriction_entry: usize,
     constriction_junction: usize,
     frication_junction: usize,
     port_node: usize,
+    /// The share of the port on the node after `port_node`, in [0, 1).
+    port_weight: f32,
 }
 
 /// Everything derived from the parameters and the sample rate.
@@ -404,6 +406,7 @@ pub struct Voice {
     p_frication: f32,
     p_aspiration: f32,
     port_node: usize,
+    port_weight: f32,
     flow_source: Option<f32>,
     last_tract: AreaFunction,
     last_phonation: Phonation,
@@ -661,6 +664,7 @@ impl Voice {
                 constriction_junction: 1,
                 frication_junction: 1,
                 port_node: 0,
+                port_weight: 0.0,
             },
             ramp_left: 0,
             refreshes_left: 0,
@@ -687,6 +691,7 @@ impl Voice {
             p_frication: 0.0,
             p_aspiration: 0.0,
             port_node: 0,
+            port_weight: 0.0,
             flow_source: None,
             last_tract: AreaFunction::neutral(),
             last_phonation: Phonation {
@@ -945,7 +950,12 @@ impl Voice {
         // closure on the velum), it opens into the first open node behind the closure, the
         // pharynx: a node inside the closure has almost no volume, and flow from the nasal
         // branch into it would have nowhere to go.
-        let mut port = ((self.params.nasal.port_from_glottis_cm / dx) as usize).min(n - 1);
+        // The velum's place counted in node centres: the port is shared by the two nodes around
+        // it in proportion to its place between them, so that it moves smoothly as the tract's
+        // length changes (on a single node it stepped from node to node, and clicked).
+        let at = self.params.nasal.port_from_glottis_cm / dx - 0.5;
+        let velum = (at.max(0.0) as usize).min(n - 1);
+        let mut port = velum;
         let c = self.params.air.sound_speed_cm_s as f32;
         let rho_c2 = d.rho * c * c;
         let open = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_MIN_AREA_CM2;
@@ -962,6 +972,15 @@ impl Voice {
             port = current;
         }
         self.pending.port_node = port;
+        // Shared only where the port is at the velum, and with the next node only as far as
+        // that node is open (in full from the return area up), so that the share grows and
+        // shrinks with it rather than switching.
+        self.pending.port_weight = if port == velum && port + 1 < n {
+            let area = self.target_geo.compliance[port + 1] * rho_c2 / dx;
+            (at - velum as f32).clamp(0.0, 1.0) * (area / PORT_NODE_RETURN_AREA_CM2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let lip_area = tract.areas_cm2()[tract.len() - 1];
 
         let steps = d.ramp_refreshes;
@@ -1045,6 +1064,7 @@ impl Voice {
         self.constriction_junction = self.pending.constriction_junction;
         self.frication_junction = self.pending.frication_junction;
         self.port_node = self.pending.port_node;
+        self.port_weight = self.pending.port_weight;
         if self.refreshes_left > 0 {
             self.refreshes_left -= 1;
             if self.refreshes_left == 0 {
@@ -1190,7 +1210,10 @@ impl Voice {
             // The port opens onto whatever oral section lies at the velum; where that section is
             // (nearly) closed its compliance is tiny, and the port may pass no more than the
             // node can hold within a step: `y Δt² / C ≤ 1` keeps the leapfrog stable there.
-            let c_port_node = sc.dt_tube / self.net.c[o + self.port_node];
+            let mut c_port_node = sc.dt_tube / self.net.c[o + self.port_node];
+            if self.port_weight > 0.0 {
+                c_port_node = c_port_node.min(sc.dt_tube / self.net.c[o + self.port_node + 1]);
+            }
             let y = (1.0 / l).min(c_port_node / (sc.dt_tube * sc.dt_tube));
             self.net.set_junction(ns, y, r, &sc);
         }
@@ -1254,6 +1277,7 @@ impl Voice {
         let n = self.d.layout.oral;
         let ns = self.d.layout.nasal_start();
         let pn = o + self.port_node;
+        let w = self.port_weight;
         let glottis = self.d.sc.dt_tube / self.glottis_adjoining;
         let port = self.net.beta[ns];
         let net = &mut self.net;
@@ -1268,13 +1292,20 @@ impl Voice {
                 b += glottis - net.beta[k];
             }
             if k == pn {
-                b += port;
+                b += port * (1.0 - w);
             }
             hold_node(&mut net.c[k], b);
         };
         special(net, o);
         if pn != o {
             special(net, pn);
+        }
+        // The port's share on the next node (a node of the range above, held once more).
+        if w > 0.0 {
+            hold_node(
+                &mut net.c[pn + 1],
+                net.beta[pn + 1] + net.beta[pn + 2] + port * w,
+            );
         }
     }
 
@@ -1335,8 +1366,10 @@ impl Voice {
             let m = d.layout.nodes();
             // The port draws on the oral node at the velum (the sweep used the pad's shifted
             // pressure, which is its offset: the physical one is zero).
-            let pn = o + self.port_node;
-            net.u[ns] += net.beta[ns] * (net.p[pn] - net.offset[pn] - net.offset[lips]);
+            let (pn, w) = (o + self.port_node, self.port_weight);
+            let at_port =
+                (1.0 - w) * (net.p[pn] - net.offset[pn]) + w * (net.p[pn + 1] - net.offset[pn + 1]);
+            net.u[ns] += net.beta[ns] * (at_port - net.offset[lips]);
             // Nostrils into their radiation load.
             let v = net.alpha[m] * un_old + net.beta[m] * net.p[m - 1];
             let un =
@@ -1349,7 +1382,10 @@ impl Voice {
             unsafe {
                 net.step_pressures_in::<AVX2>(active)
             };
-            net.p[pn] -= net.c[pn] * net.u[ns];
+            net.p[pn] -= net.c[pn] * (1.0 - w) * net.u[ns];
+            if w > 0.0 {
+                net.p[pn + 1] -= net.c[pn + 1] * w * net.u[ns];
+            }
         } else {
             #[allow(unsafe_code)]
             // SAFETY: as for the flows.
