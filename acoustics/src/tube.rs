@@ -330,6 +330,26 @@ pub struct Network {
     pub dc_flow: f32,
 }
 
+/// The tail of the `Network::step_*_in` sweeps: `$lanes` of the AVX2 lanes with `AVX2`, else
+/// of SSE2's on every x86-64, else the plain `$kernel`, on the same operands.
+macro_rules! in_lanes {
+    ($avx2:expr, $lanes:ident, $kernel:ident($($arg:ident),*)) => {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if $avx2 {
+            // SAFETY: with `AVX2` the caller's contract is that the CPU has AVX2.
+            unsafe { avx2::$lanes($($arg),*) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: every x86-64 CPU has SSE2.
+        unsafe {
+            sse2::$lanes($($arg),*)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        $kernel($($arg),*);
+    };
+}
+
 impl Network {
     /// A quiescent network with the given layout; coefficients are zero until set.
     pub fn new(layout: Layout) -> Self {
@@ -484,19 +504,7 @@ impl Network {
             &self.beta[1..=nodes],
             &self.p[..=nodes],
         );
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if AVX2 {
-            // SAFETY: the caller's contract.
-            unsafe { avx2::flows(u, a, b, p) };
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: every x86-64 CPU has SSE2.
-        unsafe {
-            sse2::flows(u, a, b, p)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        flow_kernel(u, a, b, p);
+        in_lanes!(AVX2, flows, flow_kernel(u, a, b, p));
     }
 
     /// [`Network::step_pressures`], in the build of the loops chosen as in
@@ -514,19 +522,7 @@ impl Network {
             &self.u[..=nodes],
             &self.wall_w[..nodes],
         );
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if AVX2 {
-            // SAFETY: the caller's contract.
-            unsafe { avx2::pressures(p, c, u, w) };
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: every x86-64 CPU has SSE2.
-        unsafe {
-            sse2::pressures(p, c, u, w)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        pressure_kernel(p, c, u, w);
+        in_lanes!(AVX2, pressures, pressure_kernel(p, c, u, w));
     }
 
     /// [`Network::step_walls`], in the build of the loops chosen as in
@@ -549,19 +545,7 @@ impl Network {
             &self.wall_on[..nodes],
             wall_constants(sc),
         );
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if AVX2 {
-            // SAFETY: the caller's contract.
-            unsafe { avx2::walls(w, s, p, s0, on, k) };
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: every x86-64 CPU has SSE2.
-        unsafe {
-            sse2::walls(w, s, p, s0, on, k)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        wall_kernel(w, s, p, s0, on, k);
+        in_lanes!(AVX2, walls, wall_kernel(w, s, p, s0, on, k));
     }
 }
 

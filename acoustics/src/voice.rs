@@ -958,16 +958,19 @@ impl Voice {
         let mut port = velum;
         let c = self.params.air.sound_speed_cm_s as f32;
         let rho_c2 = d.rho * c * c;
-        let open = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_MIN_AREA_CM2;
-        if let Some(k) = (0..=port).rev().find(|&k| open(k)) {
+        // A node's mean area, cm², from its compliance.
+        let area = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx;
+        if let Some(k) = (0..=port)
+            .rev()
+            .find(|&k| area(k) >= PORT_NODE_MIN_AREA_CM2)
+        {
             port = k;
         }
         // Back toward the velum only over nodes open wide: a dorsum grazing the velum closes
         // the tract one frame and not the next, and the port would jump between the nodes on
         // either side of it, each jump a step in the pressure that drives the nasal branch.
         let current = self.pending.port_node;
-        let wide =
-            |k: usize| self.target_geo.compliance[k] * rho_c2 / dx >= PORT_NODE_RETURN_AREA_CM2;
+        let wide = |k: usize| area(k) >= PORT_NODE_RETURN_AREA_CM2;
         if port > current && !self.fresh && !(current + 1..=port).all(wide) {
             port = current;
         }
@@ -976,8 +979,8 @@ impl Voice {
         // that node is open (in full from the return area up), so that the share grows and
         // shrinks with it rather than switching.
         self.pending.port_weight = if port == velum && port + 1 < n {
-            let area = self.target_geo.compliance[port + 1] * rho_c2 / dx;
-            (at - velum as f32).clamp(0.0, 1.0) * (area / PORT_NODE_RETURN_AREA_CM2).clamp(0.0, 1.0)
+            let opened = (area(port + 1) / PORT_NODE_RETURN_AREA_CM2).clamp(0.0, 1.0);
+            (at - velum as f32).clamp(0.0, 1.0) * opened
         } else {
             0.0
         };
