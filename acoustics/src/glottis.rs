@@ -224,13 +224,22 @@ pub fn pulse(phase: f32, open_quotient: f32, opening_fraction: f32) -> f32 {
 /// the flow is held at zero. Far below any open glottis.
 pub const CLOSED_AREA_CM2: f32 = 1e-5;
 
-/// The vibration state of the glottis: phase, amplitude and the smoothed transglottal pressure.
+/// The vibration state of the glottis: phase, the smoothed transglottal pressure and the
+/// vibration's amplitude, which move at the voice's sub-rate ([`GlottisState::follow`]), and the
+/// area and flow equation of the current sample ([`GlottisState::advance`]). At rest: zeros, a
+/// closed glottis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GlottisState {
     /// Phase of the vibration, `[0, 1)`.
     pub phase: f32,
     /// Low-passed transglottal pressure, dyn/cm².
     pub mean_drop_dyn_cm2: f32,
+    /// Peak area of the vibrating part, `v · A_max`, cm², as of the last refresh.
+    pub vibration_area_cm2: f32,
+    /// Glottal area of the current sample, cm².
+    pub area_cm2: f32,
+    /// The flow equation at the current sample's area.
+    pub flow: GlottalFlow,
 }
 
 impl Default for GlottisState {
@@ -238,7 +247,106 @@ impl Default for GlottisState {
         GlottisState {
             phase: 0.0,
             mean_drop_dyn_cm2: 0.0,
+            vibration_area_cm2: 0.0,
+            area_cm2: 0.0,
+            flow: GlottalFlow::CLOSED,
         }
+    }
+}
+
+impl GlottisState {
+    /// The folds' slow dynamics, once per refresh: the mean drop follows the transglottal
+    /// pressure `drop_dyn_cm2` by the fraction `smoothing` (a one-pole low-pass with
+    /// `pressure_time_constant_s`), and the vibration's amplitude follows the mean drop
+    /// ([`vibration_factor`]) times the commanded `voicing` in `[0, 1]`.
+    #[inline]
+    pub fn follow(
+        &mut self,
+        params: &GlottisParams,
+        smoothing: f32,
+        drop_dyn_cm2: f32,
+        voicing: f32,
+    ) {
+        self.mean_drop_dyn_cm2 += smoothing * (drop_dyn_cm2 - self.mean_drop_dyn_cm2);
+        let vibration = voicing * vibration_factor(params, self.mean_drop_dyn_cm2);
+        self.vibration_area_cm2 = vibration * params.max_vibration_area_cm2;
+    }
+
+    /// The mean glottal area over a cycle, cm²: the abduction plus the vibrating part, whose
+    /// pulse averages to about half its open quotient (at least [`CLOSED_AREA_CM2`]).
+    #[inline]
+    pub fn mean_area_cm2(&self, abduction_cm2: f32, open_quotient: f32) -> f32 {
+        (abduction_cm2 + self.vibration_area_cm2 * 0.5 * open_quotient).max(CLOSED_AREA_CM2)
+    }
+
+    /// One audio sample on: the phase advances by `f0_hz · inv_fs` (the sample period, s), the
+    /// area is the module doc's `A_abd + v A_max s(φ)`, and the flow equation is set at it for
+    /// the internal step `dt_s` (s). Returns the area, cm².
+    #[inline(always)]
+    pub fn advance(
+        &mut self,
+        coef: &GlottisCoefficients,
+        constants: &FlowConstants,
+        f0_hz: f32,
+        inv_fs: f32,
+        abduction_cm2: f32,
+        dt_s: f32,
+    ) -> f32 {
+        let mut phase = self.phase + f0_hz * inv_fs;
+        if phase >= 1.0 {
+            phase -= 1.0;
+        }
+        self.phase = phase;
+        let shape = coef.pulse.at(phase);
+        let area = abduction_cm2 + self.vibration_area_cm2 * shape;
+        self.area_cm2 = area;
+        self.flow = constants.at_area(area, coef.adjoining_inertance, dt_s);
+        area
+    }
+}
+
+/// What the glottal source takes from its slow dynamics, refreshed at the voice's sub-rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlottisCoefficients {
+    /// The pulse of the vibrating area at the current open quotient and f0.
+    pub pulse: PulseShape,
+    /// The Bernoulli velocity of the mean drop, `sqrt(2 P̄ / (k_c ρ))`, cm/s: the jet of the
+    /// ideal flow source.
+    pub jet_velocity_cm_s: f32,
+    /// Inertance of the tube's half-sections on either side of the glottis, g/cm⁴.
+    pub adjoining_inertance: f32,
+}
+
+impl Default for GlottisCoefficients {
+    fn default() -> Self {
+        GlottisCoefficients {
+            pulse: PulseShape::new(0.6, 0.6, 0.0),
+            jet_velocity_cm_s: 0.0,
+            adjoining_inertance: 0.0,
+        }
+    }
+}
+
+impl GlottisCoefficients {
+    /// Refreshes the pulse for `open_quotient` and `f0_hz`, and the jet velocity for the state's
+    /// mean drop in air of density `rho` (g/cm³).
+    #[inline]
+    pub fn refresh(
+        &mut self,
+        params: &GlottisParams,
+        state: &GlottisState,
+        open_quotient: f32,
+        f0_hz: f32,
+        rho: f32,
+    ) {
+        self.jet_velocity_cm_s = libm::sqrtf(
+            2.0 * state.mean_drop_dyn_cm2.max(0.0) / (params.kinetic_coefficient * rho),
+        );
+        self.pulse = PulseShape::new(
+            open_quotient,
+            params.opening_fraction,
+            params.return_phase_s * f0_hz,
+        );
     }
 }
 

@@ -1,4 +1,5 @@
-//! Turbulence noise: a deterministic white-noise generator and the flow-driven source law.
+//! Turbulence noise: a deterministic white-noise generator, the flow-driven source law, and the
+//! sources built from them ([`Turbulence`]).
 //!
 //! Where a jet leaves a narrow constriction (the glottis, or the narrowest supraglottal
 //! constriction) it becomes turbulent and radiates noise. Following Stevens (1971), "Airflow and
@@ -18,6 +19,12 @@
 //! obstacle source at the teeth that dominates sibilants is some 20 dB more efficient than the
 //! diffuse source of a free jet (Shadle 1985), which is why the frication and aspiration
 //! coefficients differ.
+//!
+//! **Sources.** A [`Turbulence`] is one such source (the frication source downstream of the
+//! narrowest supraglottal constriction, the aspiration source at the glottis): its law, its
+//! spectrum and its seed, fixed at construction. What changes is a [`TurbulenceState`]: the
+//! amplitude, which follows the flow at the voice's sub-rate ([`Turbulence::drive`]), and the
+//! noise drawn from it once per audio sample ([`TurbulenceState::sample`]).
 
 /// A xorshift32 generator (Marsaglia 2003): fast, tiny, deterministic on every target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -141,6 +148,121 @@ pub fn source_amplitude(
     // ρ/c · c = ρ: a tenth of ρu²/2.
     let dynamic = 0.05 * density_over_c * DYNAMIC_SOUND_SPEED * vel * vel;
     p.min(dynamic)
+}
+
+/// sqrt(3): scales uniform noise on [−1, 1) to unit variance.
+const SQRT_3: f32 = 1.732_050_8;
+
+/// The properties of air the source law needs, in the units of [`source_amplitude`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JetAir {
+    /// `ρ/c`, g·s/cm⁴.
+    pub density_over_c: f32,
+    /// Kinematic viscosity `ν = μ/ρ`, cm²/s.
+    pub kinematic_viscosity: f32,
+}
+
+/// One turbulence noise source, a series pressure (dyn/cm²) at the junction where it is injected:
+/// `p(t) = amplitude · shaper(n(t))`, `n` unit-variance white noise, the amplitude from the
+/// flow by the module doc's law. Parameters only, fixed at construction; what changes is a
+/// [`TurbulenceState`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turbulence {
+    law: SourceParams,
+    air: JetAir,
+    /// The state at rest: the generator at its seed, the shaper empty, the source silent.
+    rest: TurbulenceState,
+}
+
+impl Turbulence {
+    /// A source with `law` in `air`, its noise shaped by a [`Shaper`] with corner `cutoff_hz` at
+    /// `sample_rate_hz`, its generator seeded with `seed`.
+    pub fn new(
+        law: SourceParams,
+        air: JetAir,
+        cutoff_hz: f32,
+        sample_rate_hz: f32,
+        seed: u32,
+    ) -> Self {
+        Turbulence {
+            law,
+            air,
+            rest: TurbulenceState {
+                white: WhiteNoise::new(seed),
+                shaper: Shaper::new(cutoff_hz, sample_rate_hz),
+                amplitude_dyn_cm2: 0.0,
+                pressure_dyn_cm2: 0.0,
+            },
+        }
+    }
+
+    /// The state at rest: silent, the generator at its seed, the shaper empty. A run from it
+    /// repeats bit for bit.
+    pub fn rest(&self) -> TurbulenceState {
+        self.rest
+    }
+
+    /// Sets the source's amplitude from the flow `flow_cm3_s` through the constriction of
+    /// `area_cm2`, the jet no faster than `max_velocity_cm_s` ([`source_amplitude`]).
+    #[inline]
+    pub fn drive(
+        &self,
+        state: &mut TurbulenceState,
+        flow_cm3_s: f32,
+        area_cm2: f32,
+        max_velocity_cm_s: f32,
+    ) {
+        state.amplitude_dyn_cm2 = source_amplitude(
+            &self.law,
+            flow_cm3_s,
+            area_cm2,
+            self.air.density_over_c,
+            self.air.kinematic_viscosity,
+            max_velocity_cm_s,
+        );
+    }
+}
+
+/// What changes in a [`Turbulence`] source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurbulenceState {
+    white: WhiteNoise,
+    shaper: Shaper,
+    amplitude_dyn_cm2: f32,
+    pressure_dyn_cm2: f32,
+}
+
+impl TurbulenceState {
+    /// Silences the source until it is next driven (an imposed flow has no jet).
+    #[inline]
+    pub fn silence(&mut self) {
+        self.amplitude_dyn_cm2 = 0.0;
+    }
+
+    /// Draws this audio sample's source pressure, dyn/cm², and keeps it
+    /// ([`TurbulenceState::pressure_dyn_cm2`]). The noise is drawn only while the source
+    /// sounds; the generator and shaper then resume where they were.
+    #[inline(always)]
+    pub fn sample(&mut self) -> f32 {
+        self.pressure_dyn_cm2 = if self.amplitude_dyn_cm2 > 0.0 {
+            self.amplitude_dyn_cm2 * self.shaper.process(self.white.uniform() * SQRT_3)
+        } else {
+            0.0
+        };
+        self.pressure_dyn_cm2
+    }
+
+    /// The amplitude, dyn/cm² (before multiplying by unit noise).
+    #[inline]
+    pub fn amplitude_dyn_cm2(&self) -> f32 {
+        self.amplitude_dyn_cm2
+    }
+
+    /// The source pressure of the last sample drawn, dyn/cm².
+    #[inline]
+    pub fn pressure_dyn_cm2(&self) -> f32 {
+        self.pressure_dyn_cm2
+    }
 }
 
 /// The speed of sound that turns `ρ/c` back into `ρ` in [`source_amplitude`]'s cap, cm/s.

@@ -97,6 +97,52 @@ impl LoadConstants {
     }
 }
 
+/// The flow out of one radiating opening (lips or nostrils): the load's inertance flow, and the
+/// opening's flow summed over the internal steps of an audio sample and averaged, cm³/s.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outflow {
+    inertance_flow_cm3_s: f32,
+    sum_cm3_s: f32,
+    mean_cm3_s: f32,
+}
+
+impl Outflow {
+    /// The load's history pressure `R a₁ I⁻` ([`LoadCoefficients::history`]), dyn/cm².
+    #[inline(always)]
+    pub fn history(&self, load: &LoadCoefficients) -> f32 {
+        load.history(self.inertance_flow_cm3_s)
+    }
+
+    /// Takes the opening's new flow `flow_cm3_s` through `load`: advances the inertance flow and
+    /// adds the flow to this sample's sum.
+    #[inline(always)]
+    pub fn pass(&mut self, load: &LoadCoefficients, flow_cm3_s: f32) {
+        self.inertance_flow_cm3_s = load.update(self.inertance_flow_cm3_s, flow_cm3_s);
+        self.sum_cm3_s += flow_cm3_s;
+    }
+
+    /// Ends an audio sample: the mean of the flows passed, `inv_steps` times their sum, kept
+    /// ([`Outflow::mean_cm3_s`]) and returned; the sum starts again.
+    #[inline(always)]
+    pub fn average(&mut self, inv_steps: f32) -> f32 {
+        self.mean_cm3_s = self.sum_cm3_s * inv_steps;
+        self.sum_cm3_s = 0.0;
+        self.mean_cm3_s
+    }
+
+    /// The flow of the last sample, averaged over its internal steps, cm³/s.
+    #[inline]
+    pub fn mean_cm3_s(&self) -> f32 {
+        self.mean_cm3_s
+    }
+
+    /// Forgets the load's inertance flow (the opening's branch was silenced).
+    #[inline]
+    pub fn still(&mut self) {
+        self.inertance_flow_cm3_s = 0.0;
+    }
+}
+
 /// Far-field gain: sound pressure in Pa at `distance_cm` per unit rate of change of volume
 /// velocity (cm³/s²), i.e. `ρ/(4π r)` converted from dyn/cm² to Pa.
 pub fn far_field_gain(air: &Air, distance_cm: f64) -> f64 {

@@ -28,17 +28,18 @@
 //!
 //! Units: output in Pa; inside, cgs as in [`tube`].
 
+mod ramps;
+
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
-use crate::glottis::{
-    FlowConstants, GlottalFlow, GlottisParams, GlottisState, PulseShape, vibration_factor,
-};
+use crate::glottis::{FlowConstants, GlottisCoefficients, GlottisParams, GlottisState};
 use crate::nasal::{NasalTract, PORT_LENGTH_CM};
-use crate::noise::{Shaper, SourceParams, WhiteNoise, source_amplitude};
-use crate::radiation::{LoadCoefficients, LoadConstants, far_field_gain};
+use crate::noise::{JetAir, SourceParams, Turbulence, TurbulenceState};
+use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
-    self, CLOSED_AREA_CM2, ChainGeometry, Layout, MAX_NASAL, MAX_ORAL, Network, ORAL_START,
-    OralGeometry, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
+    self, CLOSED_AREA_CM2, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Network,
+    ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
 };
+use ramps::{PhonationRamps, TractRamps, loss};
 use tractus_core::{AreaFunction, Phonation};
 
 /// How the glottal flow is obtained.
@@ -76,7 +77,7 @@ pub struct VoiceParams {
     /// The frication source at the narrowest supraglottal constriction.
     pub frication: SourceParams,
     /// Corner frequency of the turbulence noise spectrum, Hz. Default 5000 (see
-    /// [`Shaper`]).
+    /// [`Shaper`](crate::noise::Shaper)).
     pub noise_cutoff_hz: f32,
     /// How far downstream of the constriction the frication source sits, cm. Default 1.0:
     /// the jet meets an obstacle (teeth, lips) about a centimetre on (Shadle 1985).
@@ -214,9 +215,6 @@ const REFRESH_RATE_HZ: f64 = 1378.125;
 /// lets the hold between updates act as a negative damping of the formants.
 const WALL_RATE_HZ: f64 = 11_025.0;
 
-/// sqrt(3): scales uniform noise on [−1, 1) to unit variance.
-const SQRT_3: f32 = 1.732_050_8;
-
 /// Nasal pressure below which a closed-off nasal branch is put to sleep, dyn/cm² (154 dB below
 /// 1 Pa: far below anything audible).
 const NASAL_SLEEP_DYN_CM2: f32 = 1e-3;
@@ -224,84 +222,6 @@ const NASAL_SLEEP_DYN_CM2: f32 = 1e-3;
 /// Tiny alternating pressure (dyn/cm²) fed in at the lungs and lips so that no state decays into
 /// subnormal numbers (which stall some FPUs); 1e-6 dyn/cm² is 260 dB below speech.
 const DITHER_DYN_CM2: f32 = 1e-6;
-
-/// Ramps of the per-section quantities between control frames.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Ramp<const N: usize> {
-    cur: [f32; N],
-    inc: [f32; N],
-    to: [f32; N],
-}
-
-impl<const N: usize> Ramp<N> {
-    const fn new() -> Self {
-        Ramp {
-            cur: [0.0; N],
-            inc: [0.0; N],
-            to: [0.0; N],
-        }
-    }
-
-    fn aim(&mut self, to: &[f32; N], n: usize, steps: usize) {
-        self.to[..n].copy_from_slice(&to[..n]);
-        let inv = 1.0 / steps as f32;
-        for ((inc, &t), &c) in self.inc[..n].iter_mut().zip(&to[..n]).zip(&self.cur[..n]) {
-            *inc = (t - c) * inv;
-        }
-    }
-
-    fn snap(&mut self, n: usize) {
-        self.cur[..n].copy_from_slice(&self.to[..n]);
-        self.inc[..n].fill(0.0);
-    }
-
-    #[inline]
-    fn advance(&mut self, n: usize) {
-        for (c, &i) in self.cur[..n].iter_mut().zip(&self.inc[..n]) {
-            *c += i;
-        }
-    }
-}
-
-/// A scalar ramp.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Scalar {
-    cur: f32,
-    inc: f32,
-    to: f32,
-}
-
-impl Scalar {
-    fn aim(&mut self, to: f32, steps: usize) {
-        self.to = to;
-        self.inc = (to - self.cur) / steps as f32;
-    }
-    fn snap(&mut self) {
-        self.cur = self.to;
-        self.inc = 0.0;
-    }
-    #[inline]
-    fn advance(&mut self) {
-        self.cur += self.inc;
-    }
-}
-
-/// Smallest loss coefficient a junction ramps from or to (viscous in g/(s·cm⁴), kinetic in
-/// g/cm⁷): far below any section's (a 10 cm² section's viscous loss is about 2e-5, its kinetic
-/// loss as an orifice 6e-6), so that a junction without a loss has a finite opening.
-const MIN_LOSS: f32 = 1e-9;
-
-/// The opening of a junction with loss coefficient `x` (viscous `8πμ∫dx/A²` or kinetic
-/// `ρ/2 (1/A_min − 1/A_down)²`): `x^(−1/2)`, which goes as the area. A shape change ramps the
-/// openings linearly over the frame, as the plant's area does between frames, so a closing
-/// constriction narrows and its flow falls off through the frame instead of stopping at its
-/// first refresh (a ramp of the coefficients themselves, which go as `1/A²`, is all but closed
-/// a fraction of the way from an open section to a closed one: the flow stopped within a
-/// refresh and the closure clicked).
-#[inline]
-fn opening(x: f32) -> f32 {
-    1.0 / libm::sqrtf(x.max(MIN_LOSS))
-}
 
 /// Where the constriction and the port are on the internal grid. A new shape's places take effect
 /// at the next coefficient refresh, together with the coefficients they go with (a port moved
@@ -316,7 +236,19 @@ struct Places {
     port_weight: f32,
 }
 
-/// Everything derived from the parameters and the sample rate.
+impl Places {
+    /// The places before any shape is given.
+    const START: Places = Places {
+        constriction_entry: 1,
+        constriction_junction: 1,
+        frication_junction: 1,
+        port_node: 0,
+        port_weight: 0.0,
+    };
+}
+
+/// Everything derived from the parameters and the sample rate: fixed once the voice is built
+/// (a change of sample rate builds it again).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Derived {
     fs: f32,
@@ -340,90 +272,116 @@ struct Derived {
     port_half_inertance: f32,
     far_field: f32,
     rho: f32,
-    rho_over_c: f32,
-    nu: f32,
     mu8pi: f32,
+    /// The frication source at the narrowest supraglottal constriction.
+    frication: Turbulence,
+    /// The aspiration source at the glottis.
+    aspiration: Turbulence,
+}
+
+/// A closing constriction's junction coefficients, moving step by step between refreshes (see
+/// [`Voice::refresh_closing`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Closing {
+    /// Change of the junction's `α` per internal step; zero when it does not close.
+    d_alpha: f32,
+    /// Change of the junction's `β` per internal step; zero when it does not close.
+    d_beta: f32,
+    /// The junction's resistance at the last refresh, g/(s·cm⁴): its steady drop in the
+    /// shifted variables ([`Network::set_dc_flow`]) is this times `U_dc`. (The coefficients'
+    /// `junction_r` holds it too; this copy keeps the lookup off the internal step, which is
+    /// cheaper on a Cortex-M4F.)
+    resistance: f32,
+}
+
+/// What the sub-rate refresh ([`Voice::refresh`]) computes for the per-sample path. Never reset:
+/// the state at rest has its refresh countdown at zero, so every one of them is refreshed before
+/// it is next used.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Coefficients {
+    /// The places in effect (taken from the target's at each refresh).
+    places: Places,
+    /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
+    /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
+    junction_r: [f32; MAX_JUNCTIONS],
+    closing: Closing,
+    glottis: GlottisCoefficients,
+    /// The lips' radiation load.
+    lip_load: LoadCoefficients,
+    /// `1/(1 + β R_eq)` of the lip junction into its load.
+    lip_gain: f32,
+}
+
+/// Every dynamic state of the voice but the tube's, which its [`Network`] keeps: plain data, so
+/// that the voice comes to rest by one assignment ([`State::rest`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct State {
+    glottis: GlottisState,
+    aspiration: TurbulenceState,
+    frication: TurbulenceState,
+    lips: Outflow,
+    nostrils: Outflow,
+    /// The radiated flow (lips plus nostrils) of the last sample, cm³/s.
+    prev_out_flow: f32,
+    /// The anti-subnormal dither of this sample, dyn/cm² (alternating sign).
+    dither: f32,
+    /// `U_dc` of the low-frequency model as of the last refresh, cm³/s.
+    dc_flow: f32,
+    /// Whether the nasal branch is swept (it sleeps while the port is closed and it is silent).
+    nasal_awake: bool,
+    /// Nodes the sweeps run over (a multiple of eight).
+    active_nodes: usize,
+    /// Samples until the next refresh.
+    refresh_countdown: usize,
+    /// Samples until the next wall update.
+    wall_countdown: usize,
+}
+
+impl State {
+    /// At rest: silence, the glottis closed, the noise generators at their seeds, a refresh due.
+    fn rest(d: &Derived) -> State {
+        State {
+            glottis: GlottisState::default(),
+            aspiration: d.aspiration.rest(),
+            frication: d.frication.rest(),
+            lips: Outflow::default(),
+            nostrils: Outflow::default(),
+            prev_out_flow: 0.0,
+            dither: DITHER_DYN_CM2,
+            dc_flow: 0.0,
+            nasal_awake: true,
+            active_nodes: tube::padded(d.layout.nodes()),
+            refresh_countdown: 0,
+            wall_countdown: 0,
+        }
+    }
 }
 
 /// The acoustic synthesizer. See the module doc.
+///
+/// Its parts: the validated [`VoiceParams`] and what is derived from them (fixed), the tube
+/// ([`Network`]: coefficients and acoustic state), the approach to the current target (ramps
+/// toward the shape and the phonation), the coefficients refreshed at the sub-rate, and the rest
+/// of the dynamic state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Voice {
     params: VoiceParams,
     d: Derived,
     net: Network,
-    oral_c: Ramp<MAX_ORAL>,
-    oral_y: Ramp<{ MAX_ORAL + 1 }>,
-    /// The junctions' viscous and kinetic loss coefficients ramp as openings
-    /// ([`opening`]), which go linearly with the area, and are read back each refresh.
-    oral_r_opening: Ramp<{ MAX_ORAL + 1 }>,
-    oral_k_opening: Ramp<{ MAX_ORAL + 1 }>,
-    oral_r: [f32; MAX_ORAL + 1],
-    oral_k: [f32; MAX_ORAL + 1],
-    /// Per internal step changes of the constriction junction's `α` and `β` while it closes
-    /// (see [`Voice::refresh`]); zero otherwise.
-    closing_dalpha: f32,
-    closing_dbeta: f32,
-    /// The closing constriction junction's resistance at the last refresh, g/(s·cm⁴): its
-    /// steady drop in the shifted variables ([`Network::set_dc_flow`]) is this times `U_dc`.
-    /// (`junction_r` holds it too; this copy keeps the lookup off the internal step, which is
-    /// cheaper on a Cortex-M4F.)
-    closing_r: f32,
-    /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
-    /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
-    junction_r: [f32; tube::MAX_JUNCTIONS],
-    lip_area: Scalar,
-    port_area: Scalar,
-    constriction_area: Scalar,
-    f0: Scalar,
-    lung: Scalar,
-    abduction: Scalar,
-    voicing: Scalar,
-    oq: Scalar,
-    target_geo: OralGeometry,
-    constriction_entry: usize,
-    constriction_junction: usize,
-    frication_junction: usize,
+    /// The oral tract on its way to the target shape.
+    tract: TractRamps,
+    /// The places of the target shape, taken up at the next refresh.
     pending: Places,
-    ramp_left: usize,
-    refreshes_left: usize,
-    refresh_countdown: usize,
-    wall_countdown: usize,
+    /// The phonation on its way to the command.
+    phonation: PhonationRamps,
+    coef: Coefficients,
+    state: State,
+    /// Whether the next target is taken at once (after construction or reset).
     fresh: bool,
-    glottis: GlottisState,
-    glottal_area: f32,
-    /// The glottal flow equation at this sample's area.
-    glottal_flow: GlottalFlow,
-    lip_inertance_flow: f32,
-    lip_load: LoadCoefficients,
-    nostril_inertance_flow: f32,
-    glottis_adjoining: f32,
-    prev_out_flow: f32,
-    dither: f32,
-    noise_frication: WhiteNoise,
-    noise_aspiration: WhiteNoise,
-    shape_frication: Shaper,
-    shape_aspiration: Shaper,
-    p_frication: f32,
-    p_aspiration: f32,
-    port_node: usize,
-    port_weight: f32,
-    flow_source: Option<f32>,
     last_tract: AreaFunction,
     last_phonation: Phonation,
+    flow_source: Option<f32>,
     fault: Option<Fault>,
-    active_nodes: usize,
-    nasal_awake: bool,
-    lip_gain: f32,
-    vibration_area: f32,
-    pulse: PulseShape,
-    amp_aspiration: f32,
-    amp_frication: f32,
-    bernoulli_velocity: f32,
-    dc_flow: f32,
-    lip_flow_sum: f32,
-    nostril_flow_sum: f32,
-    lip_flow: f32,
-    nostril_flow: f32,
     /// Whether the internal step runs its AVX2 instantiation ([`Voice::set_avx2`]).
     avx2: bool,
 }
@@ -594,6 +552,11 @@ impl VoiceParams {
             wall_every * oversample,
             self.loss_reference_hz as f64,
         );
+        let jet = JetAir {
+            density_over_c: (rho / c) as f32,
+            kinematic_viscosity: (self.air.viscosity_dyn_s_cm2 / rho) as f32,
+        };
+        let fs32 = self.sample_rate_hz as f32;
         Derived {
             fs: fs as f32,
             inv_fs: (1.0 / fs) as f32,
@@ -622,9 +585,15 @@ impl VoiceParams {
             port_half_inertance: 0.0,
             far_field: far_field_gain(&self.air, self.listening_distance_cm as f64) as f32,
             rho: rho as f32,
-            rho_over_c: (rho / c) as f32,
-            nu: (self.air.viscosity_dyn_s_cm2 / rho) as f32,
             mu8pi: (8.0 * core::f64::consts::PI * self.air.viscosity_dyn_s_cm2) as f32,
+            frication: Turbulence::new(self.frication, jet, self.noise_cutoff_hz, fs32, self.seed),
+            aspiration: Turbulence::new(
+                self.glottis.aspiration,
+                jet,
+                self.noise_cutoff_hz,
+                fs32,
+                self.seed.wrapping_mul(0x9E37_79B9) ^ 0xA5A5,
+            ),
         }
     }
 }
@@ -633,86 +602,36 @@ impl Voice {
     /// A voice at rest (a neutral 17.5 cm tube, no lung pressure) with `params`.
     pub fn new(params: VoiceParams) -> Result<Voice, VoiceError> {
         params.validate()?;
+        let d = params.derive();
         let mut v = Voice {
             params,
-            d: params.derive(),
+            d,
             net: Network::new(Layout { oral: 8, nasal: 1 }),
-            oral_c: Ramp::new(),
-            oral_y: Ramp::new(),
-            oral_r_opening: Ramp::new(),
-            oral_k_opening: Ramp::new(),
-            oral_r: [0.0; MAX_ORAL + 1],
-            oral_k: [0.0; MAX_ORAL + 1],
-            closing_dalpha: 0.0,
-            closing_dbeta: 0.0,
-            closing_r: 0.0,
-            junction_r: [0.0; tube::MAX_JUNCTIONS],
-            lip_area: Scalar::default(),
-            port_area: Scalar::default(),
-            constriction_area: Scalar::default(),
-            f0: Scalar::default(),
-            lung: Scalar::default(),
-            abduction: Scalar::default(),
-            voicing: Scalar::default(),
-            oq: Scalar::default(),
-            target_geo: OralGeometry::default(),
-            constriction_entry: 1,
-            constriction_junction: 1,
-            frication_junction: 1,
-            pending: Places {
-                constriction_entry: 1,
-                constriction_junction: 1,
-                frication_junction: 1,
-                port_node: 0,
-                port_weight: 0.0,
+            tract: TractRamps::new(),
+            pending: Places::START,
+            phonation: PhonationRamps::default(),
+            coef: Coefficients {
+                places: Places::START,
+                junction_r: [0.0; MAX_JUNCTIONS],
+                closing: Closing::default(),
+                glottis: GlottisCoefficients::default(),
+                lip_load: LoadCoefficients {
+                    a1: 0.0,
+                    a2: 0.0,
+                    r_eq: 0.0,
+                },
+                lip_gain: 0.0,
             },
-            ramp_left: 0,
-            refreshes_left: 0,
-            refresh_countdown: 0,
-            wall_countdown: 0,
+            state: State::rest(&d),
             fresh: true,
-            glottis: GlottisState::default(),
-            glottal_area: 0.0,
-            glottal_flow: GlottalFlow::CLOSED,
-            lip_inertance_flow: 0.0,
-            lip_load: LoadCoefficients {
-                a1: 0.0,
-                a2: 0.0,
-                r_eq: 0.0,
-            },
-            nostril_inertance_flow: 0.0,
-            glottis_adjoining: 0.0,
-            prev_out_flow: 0.0,
-            dither: DITHER_DYN_CM2,
-            noise_frication: WhiteNoise::new(params.seed),
-            noise_aspiration: WhiteNoise::new(params.seed.wrapping_mul(0x9E37_79B9) ^ 0xA5A5),
-            shape_frication: Shaper::new(params.noise_cutoff_hz, params.sample_rate_hz as f32),
-            shape_aspiration: Shaper::new(params.noise_cutoff_hz, params.sample_rate_hz as f32),
-            p_frication: 0.0,
-            p_aspiration: 0.0,
-            port_node: 0,
-            port_weight: 0.0,
-            flow_source: None,
             last_tract: AreaFunction::neutral(),
             last_phonation: Phonation {
                 lung_pressure_pa: 0.0,
                 ..Phonation::default()
             },
+            flow_source: None,
             fault: None,
-            active_nodes: 0,
-            nasal_awake: true,
-            lip_gain: 0.0,
-            vibration_area: 0.0,
-            pulse: PulseShape::new(0.6, 0.6, 0.0),
-            amp_aspiration: 0.0,
-            amp_frication: 0.0,
-            bernoulli_velocity: 0.0,
-            dc_flow: 0.0,
             avx2: avx2_detected(),
-            lip_flow_sum: 0.0,
-            nostril_flow_sum: 0.0,
-            lip_flow: 0.0,
-            nostril_flow: 0.0,
         };
         v.configure();
         v.reset();
@@ -775,16 +694,16 @@ impl Voice {
             net.set_compliance(k, at * dxt / rho_c2, &sc);
         }
         for j in TRACHEA_START + 1..ORAL_START {
-            self.junction_r[j] = d.mu8pi * dxt / (at * at);
-            net.set_junction(j, at / (rho * dxt), self.junction_r[j], &sc);
+            self.coef.junction_r[j] = d.mu8pi * dxt / (at * at);
+            net.set_junction(j, at / (rho * dxt), self.coef.junction_r[j], &sc);
         }
         // Lungs to the first trachea section: the airway resistance and a half-section.
-        self.junction_r[TRACHEA_START] =
+        self.coef.junction_r[TRACHEA_START] =
             self.params.lung_resistance + d.mu8pi * 0.5 * dxt / (at * at);
         net.set_junction(
             TRACHEA_START,
             2.0 * at / (rho * dxt),
-            self.junction_r[TRACHEA_START],
+            self.coef.junction_r[TRACHEA_START],
             &sc,
         );
         // Nasal tract: fixed, resampled.
@@ -817,43 +736,10 @@ impl Voice {
         self.fresh = true;
     }
 
-    /// Zeroes every dynamic state (acoustic, glottal, radiation, noise, output history).
+    /// Brings every dynamic state to rest (acoustic, glottal, radiation, noise, output history).
     fn reset_dynamics(&mut self) {
         self.net.reset_state();
-        self.glottis = GlottisState::default();
-        self.glottal_area = 0.0;
-        self.glottal_flow = GlottalFlow::CLOSED;
-        self.lip_inertance_flow = 0.0;
-        self.nostril_inertance_flow = 0.0;
-        self.prev_out_flow = 0.0;
-        self.dither = DITHER_DYN_CM2;
-        self.noise_frication = WhiteNoise::new(self.params.seed);
-        self.noise_aspiration =
-            WhiteNoise::new(self.params.seed.wrapping_mul(0x9E37_79B9) ^ 0xA5A5);
-        self.shape_frication = Shaper::new(
-            self.params.noise_cutoff_hz,
-            self.params.sample_rate_hz as f32,
-        );
-        self.shape_aspiration = Shaper::new(
-            self.params.noise_cutoff_hz,
-            self.params.sample_rate_hz as f32,
-        );
-        self.p_frication = 0.0;
-        self.p_aspiration = 0.0;
-        self.refresh_countdown = 0;
-        self.closing_dalpha = 0.0;
-        self.closing_dbeta = 0.0;
-        self.wall_countdown = 0;
-        self.nasal_awake = true;
-        self.active_nodes = tube::padded(self.d.layout.nodes());
-        self.vibration_area = 0.0;
-        self.amp_aspiration = 0.0;
-        self.amp_frication = 0.0;
-        self.dc_flow = 0.0;
-        self.lip_flow_sum = 0.0;
-        self.nostril_flow_sum = 0.0;
-        self.lip_flow = 0.0;
-        self.nostril_flow = 0.0;
+        self.state = State::rest(&self.d);
     }
 
     /// Back to the state right after [`Voice::new`]: silence and the neutral tube. The same
@@ -889,18 +775,18 @@ impl Voice {
     pub fn probe(&self) -> Probe {
         let o = ORAL_START;
         let pa = PA_PER_DYN_CM2 as f32;
-        let jc = o + self.constriction_entry;
+        let jc = o + self.coef.places.constriction_entry;
         Probe {
             glottal_flow_cm3_s: self.net.flow(o),
-            glottal_area_cm2: self.glottal_area,
-            lip_flow_cm3_s: self.lip_flow,
-            nostril_flow_cm3_s: self.nostril_flow,
+            glottal_area_cm2: self.state.glottis.area_cm2,
+            lip_flow_cm3_s: self.state.lips.mean_cm3_s(),
+            nostril_flow_cm3_s: self.state.nostrils.mean_cm3_s(),
             subglottal_pressure_pa: self.net.pressure(o - 1) * pa,
             constriction_pressure_pa: self.net.pressure(jc - 1) * pa,
-            constriction_area_cm2: self.constriction_area.cur,
-            frication_pa: self.amp_frication * pa,
-            aspiration_pa: self.amp_aspiration * pa,
-            dc_flow_cm3_s: self.dc_flow,
+            constriction_area_cm2: self.tract.constriction_area.cur,
+            frication_pa: self.state.frication.amplitude_dyn_cm2() * pa,
+            aspiration_pa: self.state.aspiration.amplitude_dyn_cm2() * pa,
+            dc_flow_cm3_s: self.state.dc_flow,
         }
     }
 
@@ -923,13 +809,40 @@ impl Voice {
                 tract.lengths_cm(),
                 n,
                 dx,
-                &mut self.target_geo,
+                &mut self.tract.geo,
             );
         }
+        let constriction_area = self.place_constriction(dx);
+        self.place_port(dx);
+        let lip_area = tract.areas_cm2()[tract.len() - 1];
+        self.tract.aim(
+            n,
+            lip_area,
+            tract.nasal_coupling_cm2(),
+            constriction_area,
+            d.ramp_refreshes,
+        );
+        self.phonation.aim(&phon, d.ramp_samples);
+        if self.fresh {
+            self.tract.snap(n);
+            self.phonation.snap();
+            self.fresh = false;
+        }
+        // The frame's refreshes start with it, so its ramp ends within it and each interval
+        // between refreshes ends where the next refresh takes it up (a closing constriction,
+        // interpolated step by step toward the next refresh, would otherwise jump when a new
+        // frame re-aims the ramp in the middle of an interval).
+        self.state.refresh_countdown = 0;
+    }
+
+    /// Finds the target's narrowest supraglottal junction and the frication source's place
+    /// downstream of it, for grid sections of `dx` cm; returns the constriction's area, cm².
+    fn place_constriction(&mut self, dx: f32) -> f32 {
         // The narrowest supraglottal junction; where several are (nearly) as narrow, the most
         // downstream one, the exit of the constriction, where the jet forms. The frication
         // source sits downstream of it.
-        let kin = &self.target_geo.kinetic;
+        let n = self.d.layout.oral;
+        let kin = &self.tract.geo.kinetic;
         let kmax = kin[1..=n].iter().fold(0.0f32, |m, &k| m.max(k));
         let mut jc = 1;
         let mut entry = 0;
@@ -942,10 +855,16 @@ impl Voice {
             }
         }
         self.pending.constriction_entry = entry.max(1);
-        let a_c = libm::sqrtf(0.5 * d.rho / self.target_geo.kinetic[jc]);
+        let a_c = libm::sqrtf(0.5 * self.d.rho / self.tract.geo.kinetic[jc]);
         let offset = libm::roundf(self.params.frication_offset_cm / dx) as usize;
         self.pending.constriction_junction = jc;
         self.pending.frication_junction = (jc + offset).min(n);
+        a_c
+    }
+
+    /// Places the velopharyngeal port on the target's grid of sections of `dx` cm.
+    fn place_port(&mut self, dx: f32) {
+        let n = self.d.layout.oral;
         // The port opens at the velum; where the tongue closes the tract there (a dorsal
         // closure on the velum), it opens into the first open node behind the closure, the
         // pharynx: a node inside the closure has almost no volume, and flow from the nasal
@@ -957,9 +876,10 @@ impl Voice {
         let velum = (at.max(0.0) as usize).min(n - 1);
         let mut port = velum;
         let c = self.params.air.sound_speed_cm_s as f32;
-        let rho_c2 = d.rho * c * c;
+        let rho_c2 = self.d.rho * c * c;
         // A node's mean area, cm², from its compliance.
-        let area = |k: usize| self.target_geo.compliance[k] * rho_c2 / dx;
+        let geo = &self.tract.geo;
+        let area = |k: usize| geo.compliance[k] * rho_c2 / dx;
         if let Some(k) = (0..=port)
             .rev()
             .find(|&k| area(k) >= PORT_NODE_MIN_AREA_CM2)
@@ -984,213 +904,157 @@ impl Voice {
         } else {
             0.0
         };
-        let lip_area = tract.areas_cm2()[tract.len() - 1];
-
-        let steps = d.ramp_refreshes;
-        self.oral_c.aim(&self.target_geo.compliance, n, steps);
-        self.oral_y.aim(&self.target_geo.admittance, n + 1, steps);
-        let mut to = [0.0; MAX_ORAL + 1];
-        for (o, &r) in to[..=n].iter_mut().zip(&self.target_geo.poiseuille[..=n]) {
-            *o = opening(r);
-        }
-        self.oral_r_opening.aim(&to, n + 1, steps);
-        for (o, &k) in to[..=n].iter_mut().zip(&self.target_geo.kinetic[..=n]) {
-            *o = opening(k);
-        }
-        self.oral_k_opening.aim(&to, n + 1, steps);
-        self.lip_area.aim(lip_area, steps);
-        self.port_area.aim(tract.nasal_coupling_cm2(), steps);
-        self.constriction_area.aim(a_c, steps);
-        let ps = d.ramp_samples;
-        self.f0.aim(phon.f0_hz, ps);
-        self.lung
-            .aim(phon.lung_pressure_pa / PA_PER_DYN_CM2 as f32, ps);
-        self.abduction.aim(phon.abduction_cm2, ps);
-        self.voicing.aim(phon.voicing, ps);
-        self.oq.aim(phon.open_quotient, ps);
-        if self.fresh {
-            self.snap_all();
-            self.fresh = false;
-            self.ramp_left = 0;
-            self.refreshes_left = 0;
-            self.refresh_countdown = 0;
-        } else {
-            self.ramp_left = ps;
-            self.refreshes_left = steps;
-            // The frame's refreshes start with it, so its ramp ends within it and each
-            // interval between refreshes ends where the next refresh takes it up (a closing
-            // constriction, interpolated step by step toward the next refresh, would otherwise
-            // jump when a new frame re-aims the ramp in the middle of an interval).
-            self.refresh_countdown = 0;
-        }
     }
 
-    /// The loss coefficients from their ramped openings.
-    fn read_losses(&mut self) {
-        let n = self.d.layout.oral;
-        for (r, &o) in self.oral_r[..=n]
-            .iter_mut()
-            .zip(&self.oral_r_opening.cur[..=n])
-        {
-            *r = 1.0 / (o * o);
-        }
-        for (k, &o) in self.oral_k[..=n]
-            .iter_mut()
-            .zip(&self.oral_k_opening.cur[..=n])
-        {
-            *k = 1.0 / (o * o);
-        }
-    }
-
-    fn snap_all(&mut self) {
-        let n = self.d.layout.oral;
-        self.oral_c.snap(n);
-        self.oral_y.snap(n + 1);
-        self.oral_r_opening.snap(n + 1);
-        self.oral_k_opening.snap(n + 1);
-        self.read_losses();
-        self.lip_area.snap();
-        self.port_area.snap();
-        self.constriction_area.snap();
-        self.f0.snap();
-        self.lung.snap();
-        self.abduction.snap();
-        self.voicing.snap();
-        self.oq.snap();
-    }
-
-    /// Steps the geometry ramps once and recomputes every geometry-dependent coefficient; runs
-    /// the walls, the slow glottal dynamics and the noise-source amplitudes at this sub-rate.
+    /// The sub-rate refresh: steps the geometry ramps once and recomputes every
+    /// geometry-dependent coefficient, then the slow glottal dynamics and the noise-source
+    /// amplitudes.
     fn refresh(&mut self) {
+        self.coef.places = self.pending;
+        self.tract.step(self.d.layout.oral);
+        self.refresh_tract();
+        self.coef.glottis.adjoining_inertance =
+            self.d.trachea_half_inertance + 1.0 / self.tract.admittance.cur[0];
+        self.refresh_lips();
+        self.refresh_port();
+        self.enforce_courant();
+        self.state.active_nodes = if self.state.nasal_awake {
+            tube::padded(self.d.layout.nodes())
+        } else {
+            tube::padded(self.d.layout.lips() + 1)
+        };
+        self.refresh_glottis();
+        self.refresh_noise();
+    }
+
+    /// The oral tract's coefficients from the ramps: the nodes' compliances, and the junctions'
+    /// with their kinetic losses at the DC flow ([`Voice::refresh_dc_flow`]).
+    fn refresh_tract(&mut self) {
         let n = self.d.layout.oral;
-        self.constriction_entry = self.pending.constriction_entry;
-        self.constriction_junction = self.pending.constriction_junction;
-        self.frication_junction = self.pending.frication_junction;
-        self.port_node = self.pending.port_node;
-        self.port_weight = self.pending.port_weight;
-        if self.refreshes_left > 0 {
-            self.refreshes_left -= 1;
-            if self.refreshes_left == 0 {
-                self.oral_c.snap(n);
-                self.oral_y.snap(n + 1);
-                self.oral_r_opening.snap(n + 1);
-                self.oral_k_opening.snap(n + 1);
-                self.lip_area.snap();
-                self.port_area.snap();
-                self.constriction_area.snap();
-            } else {
-                self.oral_c.advance(n);
-                self.oral_y.advance(n + 1);
-                self.oral_r_opening.advance(n + 1);
-                self.oral_k_opening.advance(n + 1);
-                self.lip_area.advance();
-                self.port_area.advance();
-                self.constriction_area.advance();
-            }
-            self.read_losses();
-        }
         let sc = self.d.sc;
         let o = ORAL_START;
         let dt = sc.dt_tube;
         {
             let c = &mut self.net.c[o..o + n];
-            for (c, &cpl) in c.iter_mut().zip(&self.oral_c.cur[..n]) {
+            for (c, &cpl) in c.iter_mut().zip(&self.tract.compliance.cur[..n]) {
                 *c = dt / cpl;
             }
         }
-        {
-            // The kinetic (Bernoulli) exit losses of the jets, after Maeda (1982): resistances
-            // proportional to the DC flow, `R_j = K_j |U_dc|`, where `U_dc` solves the
-            // low-frequency model of the tract, `P_lung = (K_g + ΣK_j) U_dc² + R U_dc` (the
-            // glottis at its mean area in series with the exit losses `K_j` of the constrictions
-            // and the viscous resistances). Steady flow then obeys Bernoulli (the drop is
-            // `K_j U_dc²`), a closure stops it at once, and the resistances stay passive
-            // whatever the flow does: a nasal path that carries part of the flow cannot turn
-            // them into pumps.
-            let k_tract: f32 = self.oral_k[1..=n].iter().sum();
-            let r_tract: f32 = self.oral_r[1..=n].iter().sum();
-            let flow = &self.d.flow;
-            // Mean glottal area: the abduction plus the vibrating part averaged over a cycle
-            // (the pulse averages to about half its open quotient).
-            let a_mean = (self.abduction.cur + self.vibration_area * 0.5 * self.oq.cur)
-                .max(crate::glottis::CLOSED_AREA_CM2);
-            let k_glottis = flow.kinetic / (a_mean * a_mean);
-            let r_total =
-                flow.viscous / (a_mean * a_mean * a_mean) + r_tract + self.params.lung_resistance;
-            let p = self.lung.cur.max(0.0);
-            let kk = k_glottis + k_tract;
-            let udc = if p <= 0.0 {
-                0.0
-            } else {
-                2.0 * p / (r_total + libm::sqrtf(r_total * r_total + 4.0 * kk * p))
-            };
-            self.dc_flow = udc;
-            // The flow source is the linear acoustics the frequency-domain reference assumes:
-            // no flow-dependent losses in the tract.
-            let udc = match self.params.source {
-                SourceMode::Aerodynamic => udc,
-                SourceMode::Flow => 0.0,
-            };
+        let udc = self.refresh_dc_flow();
+        let total = &mut self.coef.junction_r[o + 1..=o + n];
+        let r = &self.tract.viscous[1..=n];
+        let k = &self.tract.kinetic[1..=n];
+        for ((t, &r), &k) in total.iter_mut().zip(r).zip(k) {
+            *t = r + k * udc;
+        }
+        let alpha = &mut self.net.alpha[o + 1..=o + n];
+        let beta = &mut self.net.beta[o + 1..=o + n];
+        let y = &self.tract.admittance.cur[1..=n];
+        let total = &self.coef.junction_r[o + 1..=o + n];
+        for (((a, b), &y), &t) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(total) {
+            let ydt = y * dt;
+            let na = 1.0 / (sc.loss + t * ydt);
+            *a = na;
+            *b = ydt * na;
+        }
+        // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
+        // the DC flow is spared it (in shifted variables; see the tube's module doc).
+        self.net.set_dc_flow(udc, &self.coef.junction_r);
+        self.refresh_closing(udc);
+    }
 
-            let total = &mut self.junction_r[o + 1..=o + n];
-            let r = &self.oral_r[1..=n];
-            let k = &self.oral_k[1..=n];
-            for ((t, &r), &k) in total.iter_mut().zip(r).zip(k) {
-                *t = r + k * udc;
-            }
-            let alpha = &mut self.net.alpha[o + 1..=o + n];
-            let beta = &mut self.net.beta[o + 1..=o + n];
-            let y = &self.oral_y.cur[1..=n];
-            let total = &self.junction_r[o + 1..=o + n];
-            for (((a, b), &y), &t) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(total) {
-                let ydt = y * dt;
-                let na = 1.0 / (sc.loss + t * ydt);
-                *a = na;
-                *b = ydt * na;
-            }
-            // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
-            // the DC flow is spared it (in shifted variables; see the tube's module doc).
-            self.net.set_dc_flow(udc, &self.junction_r);
+    /// The DC flow that sets the kinetic losses; returns the one the tract's resistances take
+    /// (none for an imposed flow).
+    ///
+    /// The kinetic (Bernoulli) exit losses of the jets, after Maeda (1982): resistances
+    /// proportional to the DC flow, `R_j = K_j |U_dc|`, where `U_dc` solves the low-frequency
+    /// model of the tract, `P_lung = (K_g + ΣK_j) U_dc² + R U_dc` (the glottis at its mean area
+    /// in series with the exit losses `K_j` of the constrictions and the viscous resistances).
+    /// Steady flow then obeys Bernoulli (the drop is `K_j U_dc²`), a closure stops it at once,
+    /// and the resistances stay passive whatever the flow does: a nasal path that carries part
+    /// of the flow cannot turn them into pumps.
+    fn refresh_dc_flow(&mut self) -> f32 {
+        let n = self.d.layout.oral;
+        let k_tract: f32 = self.tract.kinetic[1..=n].iter().sum();
+        let r_tract: f32 = self.tract.viscous[1..=n].iter().sum();
+        let flow = &self.d.flow;
+        let ph = &self.phonation;
+        let a_mean = self
+            .state
+            .glottis
+            .mean_area_cm2(ph.abduction.cur, ph.oq.cur);
+        let k_glottis = flow.kinetic / (a_mean * a_mean);
+        let r_total =
+            flow.viscous / (a_mean * a_mean * a_mean) + r_tract + self.params.lung_resistance;
+        let p = ph.lung.cur.max(0.0);
+        let kk = k_glottis + k_tract;
+        let udc = if p <= 0.0 {
+            0.0
+        } else {
+            2.0 * p / (r_total + libm::sqrtf(r_total * r_total + 4.0 * kk * p))
+        };
+        self.state.dc_flow = udc;
+        // The flow source is the linear acoustics the frequency-domain reference assumes:
+        // no flow-dependent losses in the tract.
+        match self.params.source {
+            SourceMode::Aerodynamic => udc,
+            SourceMode::Flow => 0.0,
+        }
+    }
 
-            // A closing constriction's coefficients go from these to the next refresh's step
-            // by step, not at once: the flow through it, inertial until the last moment,
-            // would otherwise stop within one internal step at the refresh that closes it,
-            // and the radiated pressure (the flow's derivative) would click. Only while the
-            // junction narrows (β falls), so the compliances held to the stability bound for
-            // this refresh's β stay within it.
-            self.closing_dalpha = 0.0;
-            self.closing_dbeta = 0.0;
-            let jc = self.constriction_junction;
-            if self.refreshes_left > 0 && (1..=n).contains(&jc) {
-                let next = |r: &Ramp<{ MAX_ORAL + 1 }>| r.cur[jc] + r.inc[jc];
-                let (ro, ko) = (next(&self.oral_r_opening), next(&self.oral_k_opening));
-                let (na, nb) = tube::junction_coefficients(
-                    next(&self.oral_y).max(0.0),
-                    1.0 / (ro * ro) + udc / (ko * ko),
-                    &sc,
-                );
-                let j = o + jc;
-                if nb < self.net.beta[j] {
-                    self.closing_r = self.junction_r[j];
-                    let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
-                    self.closing_dalpha = (na - self.net.alpha[j]) * per_step;
-                    self.closing_dbeta = (nb - self.net.beta[j]) * per_step;
-                }
+    /// A closing constriction's coefficients go from this refresh's to the next refresh's step
+    /// by step, not at once: the flow through it, inertial until the last moment, would
+    /// otherwise stop within one internal step at the refresh that closes it, and the radiated
+    /// pressure (the flow's derivative) would click. Only while the junction narrows (β
+    /// falls), so the compliances held to the stability bound for this refresh's β stay within
+    /// it.
+    fn refresh_closing(&mut self, udc: f32) {
+        let n = self.d.layout.oral;
+        let sc = self.d.sc;
+        self.coef.closing.d_alpha = 0.0;
+        self.coef.closing.d_beta = 0.0;
+        let jc = self.coef.places.constriction_junction;
+        let t = &self.tract;
+        if t.refreshes_left > 0 && (1..=n).contains(&jc) {
+            let (ro, ko) = (t.viscous_opening.next(jc), t.kinetic_opening.next(jc));
+            let (na, nb) = tube::junction_coefficients(
+                t.admittance.next(jc).max(0.0),
+                loss(ro) + udc / (ko * ko),
+                &sc,
+            );
+            let j = ORAL_START + jc;
+            if nb < self.net.beta[j] {
+                self.coef.closing.resistance = self.coef.junction_r[j];
+                let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
+                self.coef.closing.d_alpha = (na - self.net.alpha[j]) * per_step;
+                self.coef.closing.d_beta = (nb - self.net.beta[j]) * per_step;
             }
         }
-        self.glottis_adjoining = self.d.trachea_half_inertance + 1.0 / self.oral_y.cur[0];
-        let lip = self.d.load.coefficients(self.lip_area.cur, sc.dt);
-        self.lip_load = lip;
-        self.lip_gain = 1.0 / (1.0 + self.net.beta[self.d.layout.lips()] * lip.r_eq);
+    }
 
-        // The velopharyngeal port: a short tube of the coupling area.
+    /// The lips' radiation load at the current lip area.
+    fn refresh_lips(&mut self) {
+        let lip = self
+            .d
+            .load
+            .coefficients(self.tract.lip_area.cur, self.d.sc.dt);
+        self.coef.lip_load = lip;
+        self.coef.lip_gain = 1.0 / (1.0 + self.net.beta[self.d.layout.lips()] * lip.r_eq);
+    }
+
+    /// The velopharyngeal port: a short tube of the coupling area; the nasal branch put to
+    /// sleep once the port is closed and its sound has died away.
+    fn refresh_port(&mut self) {
+        let sc = self.d.sc;
+        let o = ORAL_START;
         let ns = self.d.layout.nasal_start();
-        let ap = self.port_area.cur;
+        let ap = self.tract.port_area.cur;
+        let (port_node, port_weight) = (self.coef.places.port_node, self.coef.places.port_weight);
         if ap <= CLOSED_AREA_CM2 {
             self.net.alpha[ns] = 0.0;
             self.net.beta[ns] = 0.0;
             self.net.u[ns] = 0.0;
-            if self.nasal_awake {
+            if self.state.nasal_awake {
                 // Put the nasal branch to sleep once its sound has died away.
                 let m = self.d.layout.nodes();
                 let loudest = self.net.p[ns..m]
@@ -1201,73 +1065,25 @@ impl Voice {
                     self.net.u[ns..=m].fill(0.0);
                     self.net.wall_w[ns..m].fill(0.0);
                     self.net.wall_s[ns..m].fill(0.0);
-                    self.nostril_inertance_flow = 0.0;
-                    self.nasal_awake = false;
+                    self.state.nostrils.still();
+                    self.state.nasal_awake = false;
                 }
             }
         } else {
-            self.nasal_awake = true;
+            self.state.nasal_awake = true;
             let l = self.d.rho * PORT_LENGTH_CM / ap + self.d.port_half_inertance;
             let r = self.d.mu8pi * PORT_LENGTH_CM / (ap * ap)
                 + 0.5 * self.d.rho * self.net.u[ns].abs() / (ap * ap);
             // The port opens onto whatever oral section lies at the velum; where that section is
             // (nearly) closed its compliance is tiny, and the port may pass no more than the
             // node can hold within a step: `y Δt² / C ≤ 1` keeps the leapfrog stable there.
-            let mut c_port_node = sc.dt_tube / self.net.c[o + self.port_node];
-            if self.port_weight > 0.0 {
-                c_port_node = c_port_node.min(sc.dt_tube / self.net.c[o + self.port_node + 1]);
+            let mut c_port_node = sc.dt_tube / self.net.c[o + port_node];
+            if port_weight > 0.0 {
+                c_port_node = c_port_node.min(sc.dt_tube / self.net.c[o + port_node + 1]);
             }
             let y = (1.0 / l).min(c_port_node / (sc.dt_tube * sc.dt_tube));
             self.net.set_junction(ns, y, r, &sc);
         }
-        self.enforce_courant();
-        self.active_nodes = if self.nasal_awake {
-            tube::padded(self.d.layout.nodes())
-        } else {
-            tube::padded(self.d.layout.lips() + 1)
-        };
-
-        // The folds follow the mean pressure drop across them.
-        let gp = &self.params.glottis;
-        let drop = match self.params.source {
-            SourceMode::Aerodynamic => self.net.pressure(o - 1) - self.net.pressure(o),
-            SourceMode::Flow => self.lung.cur,
-        };
-        self.glottis.mean_drop_dyn_cm2 +=
-            self.d.drop_smoothing * (drop - self.glottis.mean_drop_dyn_cm2);
-        // The flow source's jet velocity follows the same smoothed pressure as the vibration.
-        self.bernoulli_velocity = libm::sqrtf(
-            2.0 * self.glottis.mean_drop_dyn_cm2.max(0.0) / (gp.kinetic_coefficient * self.d.rho),
-        );
-        let vibration = self.voicing.cur * vibration_factor(gp, self.glottis.mean_drop_dyn_cm2);
-        self.vibration_area = vibration * gp.max_vibration_area_cm2;
-        let oq = self.oq.cur;
-        self.pulse = PulseShape::new(oq, gp.opening_fraction, gp.return_phase_s * self.f0.cur);
-
-        // Turbulence source strengths from the current flows (none at an imposed flow: there is
-        // no jet to speak of). No jet is faster than the lung pressure can drive.
-        let jet_max = libm::sqrtf(2.0 * self.lung.cur.max(0.0) / self.d.rho);
-        self.amp_aspiration = if self.flow_source.is_some() {
-            0.0
-        } else {
-            source_amplitude(
-                &gp.aspiration,
-                self.net.flow(o),
-                self.glottal_area,
-                self.d.rho_over_c,
-                self.d.nu,
-                jet_max,
-            )
-        };
-        let jc = o + self.constriction_junction;
-        self.amp_frication = source_amplitude(
-            &self.params.frication,
-            self.net.flow(jc),
-            self.constriction_area.cur,
-            self.d.rho_over_c,
-            self.d.nu,
-            jet_max,
-        );
     }
 
     /// Keeps every oral node within the leapfrog's stability bound, `c_k (β_k + β_{k+1}) ≤ 2`
@@ -1279,9 +1095,9 @@ impl Voice {
         let o = ORAL_START;
         let n = self.d.layout.oral;
         let ns = self.d.layout.nasal_start();
-        let pn = o + self.port_node;
-        let w = self.port_weight;
-        let glottis = self.d.sc.dt_tube / self.glottis_adjoining;
+        let pn = o + self.coef.places.port_node;
+        let w = self.coef.places.port_weight;
+        let glottis = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
         let port = self.net.beta[ns];
         let net = &mut self.net;
         // The nodes between the first one and the port's, and after the port's: a junction on
@@ -1312,6 +1128,48 @@ impl Voice {
         }
     }
 
+    /// The folds' slow dynamics ([`GlottisState::follow`]) under the mean pressure drop across
+    /// them, and the pulse and jet velocity that go with them.
+    fn refresh_glottis(&mut self) {
+        let o = ORAL_START;
+        let gp = &self.params.glottis;
+        let ph = &self.phonation;
+        let drop = match self.params.source {
+            SourceMode::Aerodynamic => self.net.pressure(o - 1) - self.net.pressure(o),
+            SourceMode::Flow => ph.lung.cur,
+        };
+        let g = &mut self.state.glottis;
+        g.follow(gp, self.d.drop_smoothing, drop, ph.voicing.cur);
+        self.coef
+            .glottis
+            .refresh(gp, g, ph.oq.cur, ph.f0.cur, self.d.rho);
+    }
+
+    /// Turbulence source strengths from the current flows (none at an imposed flow: there is no
+    /// jet to speak of). No jet is faster than the lung pressure can drive.
+    fn refresh_noise(&mut self) {
+        let o = ORAL_START;
+        let jet_max = libm::sqrtf(2.0 * self.phonation.lung.cur.max(0.0) / self.d.rho);
+        let s = &mut self.state;
+        if self.flow_source.is_some() {
+            s.aspiration.silence();
+        } else {
+            self.d.aspiration.drive(
+                &mut s.aspiration,
+                self.net.flow(o),
+                s.glottis.area_cm2,
+                jet_max,
+            );
+        }
+        let jc = o + self.coef.places.constriction_junction;
+        self.d.frication.drive(
+            &mut s.frication,
+            self.net.flow(jc),
+            self.tract.constriction_area.cur,
+            jet_max,
+        );
+    }
+
     /// One internal step of the whole network. The network keeps its state in shifted
     /// variables (see the [`tube`] module doc): flows on the series path are `U − U_dc`, and
     /// the special junctions below convert.
@@ -1320,7 +1178,7 @@ impl Voice {
         let d = &self.d;
         let o = ORAL_START;
         let lips = d.layout.lips();
-        let active = self.active_nodes;
+        let active = self.state.active_nodes;
         let udc = self.net.dc_flow;
 
         let ug_old = self.net.u[o] + udc;
@@ -1328,12 +1186,13 @@ impl Voice {
         // A closing constriction's coefficients move step by step; the shifted update is then
         // off by `U_dc (α loss + β R − 1)`, which is put back after the sweep.
         let mut closing = None;
-        if self.closing_dbeta != 0.0 {
-            let j = o + self.constriction_junction;
+        let cl = &self.coef.closing;
+        if cl.d_beta != 0.0 {
+            let j = o + self.coef.places.constriction_junction;
             let (a, b) = (&mut self.net.alpha[j], &mut self.net.beta[j]);
-            *a += self.closing_dalpha;
-            *b = (*b + self.closing_dbeta).max(0.0);
-            closing = Some((j, udc * (*a * d.sc.loss + *b * self.closing_r - 1.0)));
+            *a += cl.d_alpha;
+            *b = (*b + cl.d_beta).max(0.0);
+            closing = Some((j, udc * (*a * d.sc.loss + *b * cl.resistance - 1.0)));
         }
         #[allow(unsafe_code)]
         // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
@@ -1344,42 +1203,42 @@ impl Voice {
         if let Some((j, error)) = closing {
             net.u[j] += error;
         }
+        let s = &mut self.state;
         // Glottis (or an imposed flow); the drop is the same in the shifted pressures.
         let ug = match (self.flow_source, self.params.source) {
             (Some(flow), _) => flow,
-            (None, SourceMode::Aerodynamic) => self
-                .glottal_flow
-                .step(ug_old, net.p[o - 1] - net.p[o] + self.p_aspiration),
-            (None, SourceMode::Flow) => self.glottal_area * self.bernoulli_velocity,
+            (None, SourceMode::Aerodynamic) => s.glottis.flow.step(
+                ug_old,
+                net.p[o - 1] - net.p[o] + s.aspiration.pressure_dyn_cm2(),
+            ),
+            (None, SourceMode::Flow) => s.glottis.area_cm2 * self.coef.glottis.jet_velocity_cm_s,
         };
         net.u[o] = ug - udc;
         // Frication source downstream of the narrowest constriction.
-        if self.p_frication != 0.0 {
-            let jf = o + self.frication_junction;
-            net.u[jf] += net.beta[jf] * self.p_frication;
+        let p_frication = s.frication.pressure_dyn_cm2();
+        if p_frication != 0.0 {
+            let jf = o + self.coef.places.frication_junction;
+            net.u[jf] += net.beta[jf] * p_frication;
         }
         // Lips into the radiation load (the pad node beyond has zero pressure).
-        let hist = self.lip_load.history(self.lip_inertance_flow) + self.dither;
-        let ul = (net.u[lips] + udc + net.beta[lips] * hist) * self.lip_gain;
+        let hist = s.lips.history(&self.coef.lip_load) + s.dither;
+        let ul = (net.u[lips] + udc + net.beta[lips] * hist) * self.coef.lip_gain;
         net.u[lips] = ul - udc;
-        self.lip_inertance_flow = self.lip_load.update(self.lip_inertance_flow, ul);
-        self.lip_flow_sum += ul;
-        if self.nasal_awake {
+        s.lips.pass(&self.coef.lip_load, ul);
+        if s.nasal_awake {
             let ns = d.layout.nasal_start();
             let m = d.layout.nodes();
             // The port draws on the oral node at the velum (the sweep used the pad's shifted
             // pressure, which is its offset: the physical one is zero).
-            let (pn, w) = (o + self.port_node, self.port_weight);
+            let (pn, w) = (o + self.coef.places.port_node, self.coef.places.port_weight);
             let at_port =
                 (1.0 - w) * (net.p[pn] - net.offset[pn]) + w * (net.p[pn + 1] - net.offset[pn + 1]);
             net.u[ns] += net.beta[ns] * (at_port - net.offset[lips]);
             // Nostrils into their radiation load.
             let v = net.alpha[m] * un_old + net.beta[m] * net.p[m - 1];
-            let un =
-                (v + net.beta[m] * d.nostril.history(self.nostril_inertance_flow)) * d.nostril_gain;
+            let un = (v + net.beta[m] * s.nostrils.history(&d.nostril)) * d.nostril_gain;
             net.u[m] = un;
-            self.nostril_inertance_flow = d.nostril.update(self.nostril_inertance_flow, un);
-            self.nostril_flow_sum += un;
+            s.nostrils.pass(&d.nostril, un);
             #[allow(unsafe_code)]
             // SAFETY: as for the flows.
             unsafe {
@@ -1460,89 +1319,54 @@ impl Voice {
     /// instantiation of the sample loop.
     #[inline(always)]
     fn sample<const AVX2: bool>(&mut self) -> f32 {
-        if self.ramp_left > 0 {
-            self.ramp_left -= 1;
-            if self.ramp_left == 0 {
-                self.f0.snap();
-                self.lung.snap();
-                self.abduction.snap();
-                self.voicing.snap();
-                self.oq.snap();
-            } else {
-                self.f0.advance();
-                self.lung.advance();
-                self.abduction.advance();
-                self.voicing.advance();
-                self.oq.advance();
-            }
-        }
-        if self.refresh_countdown == 0 {
+        self.phonation.step();
+        if self.state.refresh_countdown == 0 {
             self.refresh();
-            self.refresh_countdown = self.d.refresh_every;
+            self.state.refresh_countdown = self.d.refresh_every;
         }
-        self.refresh_countdown -= 1;
+        self.state.refresh_countdown -= 1;
 
-        // Glottal area at this instant: the pulse of the module doc.
-        let mut phase = self.glottis.phase + self.f0.cur * self.d.inv_fs;
-        if phase >= 1.0 {
-            phase -= 1.0;
-        }
-        self.glottis.phase = phase;
-        let shape = self.pulse.at(phase);
-        let a_g = self.abduction.cur + self.vibration_area * shape;
-        self.glottal_area = a_g;
-        self.glottal_flow = self
-            .d
-            .flow
-            .at_area(a_g, self.glottis_adjoining, self.d.sc.dt);
+        // Glottal area at this instant: the pulse of the glottis module doc.
+        let d = &self.d;
+        let ph = &self.phonation;
+        self.state.glottis.advance(
+            &self.coef.glottis,
+            &d.flow,
+            ph.f0.cur,
+            d.inv_fs,
+            ph.abduction.cur,
+            d.sc.dt,
+        );
 
         // The lungs, a pressure source (with a tiny dither against subnormal numbers).
-        self.dither = -self.dither;
-        self.net.p[0] = self.lung.cur + self.dither;
+        self.state.dither = -self.state.dither;
+        self.net.p[0] = ph.lung.cur + self.state.dither;
 
         // Turbulence noise, held over the internal steps of this sample.
-        // (Generated only while a source is on; the generators then resume where they were.)
-        self.p_aspiration = if self.amp_aspiration > 0.0 {
-            self.amp_aspiration
-                * self
-                    .shape_aspiration
-                    .process(self.noise_aspiration.uniform() * SQRT_3)
-        } else {
-            0.0
-        };
-        self.p_frication = if self.amp_frication > 0.0 {
-            self.amp_frication
-                * self
-                    .shape_frication
-                    .process(self.noise_frication.uniform() * SQRT_3)
-        } else {
-            0.0
-        };
+        self.state.aspiration.sample();
+        self.state.frication.sample();
 
         for _ in 0..self.d.oversample {
             self.substep::<AVX2>();
         }
-        if self.wall_countdown == 0 {
+        if self.state.wall_countdown == 0 {
             #[allow(unsafe_code)]
             // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
             unsafe {
                 self.net
-                    .step_walls_in::<AVX2>(&self.d.sc, self.active_nodes)
+                    .step_walls_in::<AVX2>(&self.d.sc, self.state.active_nodes)
             };
-            self.wall_countdown = self.d.wall_every;
+            self.state.wall_countdown = self.d.wall_every;
         }
-        self.wall_countdown -= 1;
+        self.state.wall_countdown -= 1;
 
         // The flows averaged over the internal steps of this sample (a boxcar, which keeps the
         // tube's content near multiples of the audio rate from aliasing into the output).
         let inv_k = self.d.inv_oversample;
-        self.lip_flow = self.lip_flow_sum * inv_k;
-        self.nostril_flow = self.nostril_flow_sum * inv_k;
-        self.lip_flow_sum = 0.0;
-        self.nostril_flow_sum = 0.0;
-        let flow = self.lip_flow + self.nostril_flow;
-        let out = self.d.far_field * (flow - self.prev_out_flow) * self.d.fs;
-        self.prev_out_flow = flow;
+        let s = &mut self.state;
+        let flow = s.lips.average(inv_k) + s.nostrils.average(inv_k);
+        let out = self.d.far_field * (flow - s.prev_out_flow) * self.d.fs;
+        s.prev_out_flow = flow;
         if !(out.is_finite() && out.abs() < RUNAWAY_PA) {
             // Silence and a flag; the shape and phonation targets are kept, so the voice
             // resumes from rest at the next sample.
