@@ -15,10 +15,11 @@
 //!                                         └────────────── port ──────────┘
 //! ```
 //! Node `k` has junction `k` on its upstream side and `k + 1` downstream. Node 0 is the lungs,
-//! a pressure source. The glottal, lip, port and nostril junctions are special: the caller
-//! computes them (glottal flow equation, radiation loads, the port between the first nasal node
-//! and the oral tract at the velum, shared by the two oral nodes around it in proportion to its
-//! place between them).
+//! a pressure source. The glottal, lip, port and nostril junctions are special: the sweeps
+//! leave them to the [`Network`] methods named after them, which take what the caller computes
+//! (the glottal flow from its equation, the radiation loads' history pressures and gains, the
+//! port's place between the first nasal node and the oral tract at the velum, shared by the two
+//! oral nodes around it in proportion to its place between them).
 //!
 //! **Resampling.** Any input area function is resampled onto `N` uniform internal sections of
 //! `Δx = L/N`, with `Δx ≥ cΔt` (the Courant limit of the scheme). Each node's compliance uses the
@@ -297,7 +298,10 @@ impl StepConstants {
     }
 }
 
-/// State and coefficients of the whole network, in struct-of-arrays form.
+/// State and coefficients of the whole network, in struct-of-arrays form. The arrays are the
+/// network's own: its methods set the coefficients, step the sweeps and compute the special
+/// junctions, and give the physical pressures and flows ([`Network::pressure`],
+/// [`Network::flow`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
     /// Where the chains are.
@@ -305,29 +309,75 @@ pub struct Network {
     /// Node pressures in the shifted variables of the module doc, `P̃ = P + S`, dyn/cm² (one
     /// spare inert node at the end, so that a loop over whole groups of junctions may read one
     /// node beyond the last); [`Network::pressure`] gives the physical one.
-    pub p: [f32; MAX_NODES + 1],
+    p: [f32; MAX_NODES + 1],
     /// Junction flows in the shifted variables, `U − U_dc` on the series path, cm³/s;
     /// [`Network::flow`] gives the physical one.
-    pub u: [f32; MAX_JUNCTIONS],
+    u: [f32; MAX_JUNCTIONS],
     /// Wall state `w = Δt·v` per node, where `v = U_w / C` is the wall flow over the node's
     /// compliance: the pressure (dyn/cm²) the wall takes from the node per internal step.
-    pub wall_w: [f32; MAX_NODES],
+    wall_w: [f32; MAX_NODES],
     /// Wall displacement state `s` per node, dyn/cm².
-    pub wall_s: [f32; MAX_NODES],
+    wall_s: [f32; MAX_NODES],
     /// `1` where the node has a yielding wall, `0` for the pad (whose state then stays zero).
-    pub wall_on: [f32; MAX_NODES],
+    wall_on: [f32; MAX_NODES],
     /// `Δt / C` per node, dyn/(cm⁵)·s… in practice: pressure change per unit flow and step.
-    pub c: [f32; MAX_NODES],
+    c: [f32; MAX_NODES],
     /// Junction flow retention `α`.
-    pub alpha: [f32; MAX_JUNCTIONS],
+    alpha: [f32; MAX_JUNCTIONS],
     /// Junction pressure gain `β`, cm⁴·s/g.
-    pub beta: [f32; MAX_JUNCTIONS],
+    beta: [f32; MAX_JUNCTIONS],
     /// `S_k`, dyn/cm²: the shifted pressure `p[k]` minus the physical one (see the module doc);
     /// zero in the nasal branch.
-    pub offset: [f32; MAX_NODES + 1],
+    offset: [f32; MAX_NODES + 1],
     /// `U_dc`, cm³/s: the physical flow minus the shifted `u[j]` on the series path, junctions
     /// `1..=lips`.
-    pub dc_flow: f32,
+    dc_flow: f32,
+    /// Whether the nasal branch is swept ([`Network::sleep_nasal_if_quiet`]).
+    nasal_awake: bool,
+    /// Nodes the sweeps run over, a multiple of eight: all of them, or the trachea and the oral
+    /// chain while the nasal branch sleeps.
+    active_nodes: usize,
+    /// The special junctions of the internal step, from the layout: the lips', the port's
+    /// and the nostrils' (kept, so that the step reads each with one load).
+    lips: usize,
+    port: usize,
+    nostrils: usize,
+}
+
+/// A junction whose coefficients move step by step between two refreshes (a closing
+/// constriction: see [`Network::narrow`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Narrowing {
+    /// The junction.
+    pub junction: usize,
+    /// Change of its `α` per internal step.
+    pub d_alpha: f32,
+    /// Change of its `β` per internal step; zero when it does not narrow.
+    pub d_beta: f32,
+    /// Its resistance at the last refresh, g/(s·cm⁴): its steady drop in the shifted variables
+    /// is this times `U_dc`.
+    pub resistance: f32,
+}
+
+/// Holds a node's `Δt/C` to the leapfrog's bound `c·b ≤ 1.98` (see
+/// [`Network::hold_oral_to_courant`]), `b` the gains of the junctions that meet at it.
+#[inline]
+fn hold_node(c: &mut f32, b: f32) {
+    const LIMIT: f32 = 1.98;
+    // `b.max(1e-12)` written out (the same for every `b`, a NaN included): on a Cortex-M4F
+    // `f32::max` is a library call, and the select vectorises.
+    let max_c = LIMIT / if b > 1e-12 { b } else { 1e-12 };
+    if *c > max_c {
+        *c = max_c;
+    }
+}
+
+/// [`hold_node`] for nodes `c[k]` between junctions `beta[k]` and `beta[k + 1]`.
+#[inline]
+fn hold_to_courant(c: &mut [f32], beta: &[f32]) {
+    for ((c, &up), &down) in c.iter_mut().zip(beta).zip(&beta[1..]) {
+        hold_node(c, up + down);
+    }
 }
 
 /// The tail of the `Network::step_*_in` sweeps: `$lanes` of the AVX2 lanes with `AVX2`, else
@@ -373,6 +423,11 @@ impl Network {
             beta: [0.0; MAX_JUNCTIONS],
             offset: [0.0; MAX_NODES + 1],
             dc_flow: 0.0,
+            nasal_awake: true,
+            active_nodes: padded(layout.nodes()),
+            lips: layout.lips(),
+            port: layout.nasal_start(),
+            nostrils: layout.nodes(),
         }
     }
 
@@ -434,6 +489,7 @@ impl Network {
         self.dc_flow = 0.0;
         self.wall_w = [0.0; MAX_NODES];
         self.wall_s = [0.0; MAX_NODES];
+        self.wake_nasal();
     }
 
     /// Sets node `k`'s compliance (cm⁵/dyn) into its `Δt/C` coefficient.
@@ -449,6 +505,272 @@ impl Network {
         let (a, b) = junction_coefficients(y, r, sc);
         self.alpha[j] = a;
         self.beta[j] = b;
+    }
+
+    /// Sets the compliances (cm⁵/dyn) of the nodes from `first` on.
+    #[inline]
+    pub fn set_compliances(&mut self, first: usize, compliance: &[f32], sc: &StepConstants) {
+        let c = &mut self.c[first..first + compliance.len()];
+        for (c, &cpl) in c.iter_mut().zip(compliance) {
+            *c = sc.dt_tube / cpl;
+        }
+    }
+
+    /// Sets the coefficients of the junctions from `first` on from their inverse inertances
+    /// (cm⁴/g) and total resistances (g/(s·cm⁴)), as [`Network::set_junction`] does one.
+    #[inline]
+    pub fn set_junctions(&mut self, first: usize, y: &[f32], r: &[f32], sc: &StepConstants) {
+        let alpha = &mut self.alpha[first..first + y.len()];
+        let beta = &mut self.beta[first..first + y.len()];
+        for (((a, b), &y), &r) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(r) {
+            (*a, *b) = junction_coefficients(y, r, sc);
+        }
+    }
+
+    /// Junction `j`'s coefficients `(α, β)`.
+    #[inline]
+    pub fn junction(&self, j: usize) -> (f32, f32) {
+        (self.alpha[j], self.beta[j])
+    }
+
+    /// Node `k`'s compliance as the step sees it, cm⁵/dyn: `Δt/c_k`, after any hold to the
+    /// stability bound ([`Network::hold_oral_to_courant`]).
+    #[inline]
+    pub fn compliance(&self, k: usize, sc: &StepConstants) -> f32 {
+        sc.dt_tube / self.c[k]
+    }
+
+    /// The factor `1/(1 + β R_eq)` that takes junction `j`'s flow into a radiation load of
+    /// series resistance `r_eq` (g/(s·cm⁴)) ([`Network::lip_flow_into_load`]).
+    #[inline]
+    pub fn load_gain(&self, j: usize, r_eq: f32) -> f32 {
+        1.0 / (1.0 + self.beta[j] * r_eq)
+    }
+
+    /// Sets the lungs' pressure, dyn/cm² (node 0, a pressure source).
+    #[inline(always)]
+    pub fn set_lung_pressure(&mut self, pressure_dyn_cm2: f32) {
+        self.p[0] = pressure_dyn_cm2;
+    }
+
+    /// The physical pressure below the glottis (the last trachea node), dyn/cm².
+    #[inline]
+    pub fn subglottal_pressure(&self) -> f32 {
+        self.pressure(ORAL_START - 1)
+    }
+
+    /// The physical pressure across the glottis, subglottal minus the first oral node's,
+    /// dyn/cm².
+    #[inline]
+    pub fn transglottal_pressure(&self) -> f32 {
+        self.pressure(ORAL_START - 1) - self.pressure(ORAL_START)
+    }
+
+    /// The pressure across the glottis for the flow equation of the internal step, dyn/cm²:
+    /// read from the shifted pressures, whose offsets on either side of the glottis are the
+    /// same (it takes no steady drop).
+    #[inline(always)]
+    pub fn glottal_drop(&self) -> f32 {
+        self.p[ORAL_START - 1] - self.p[ORAL_START]
+    }
+
+    /// The physical glottal flow, cm³/s.
+    #[inline(always)]
+    pub fn glottal_flow(&self) -> f32 {
+        self.u[ORAL_START] + self.dc_flow
+    }
+
+    /// Sets the glottal flow (cm³/s), which the caller computes (the glottal flow equation or
+    /// an imposed flow).
+    #[inline(always)]
+    pub fn set_glottal_flow(&mut self, flow_cm3_s: f32) {
+        self.u[ORAL_START] = flow_cm3_s - self.dc_flow;
+    }
+
+    /// Injects a pressure source `p` (dyn/cm²) in series with junction `j` (a turbulence
+    /// source), after the flow half-step: the flow gains `β_j p`.
+    #[inline(always)]
+    pub fn inject_series_pressure(&mut self, j: usize, pressure_dyn_cm2: f32) {
+        self.u[j] += self.beta[j] * pressure_dyn_cm2;
+    }
+
+    /// The lip junction into its radiation load, after the flow half-step (whose sweep took
+    /// the pad beyond for zero pressure): the load's history pressure `history` (dyn/cm²) and
+    /// its gain ([`Network::load_gain`]) give the physical flow out of the lips, cm³/s, which is
+    /// set and returned.
+    #[inline(always)]
+    pub fn lip_flow_into_load(&mut self, history_dyn_cm2: f32, gain: f32) -> f32 {
+        let lips = self.lips;
+        let ul = (self.u[lips] + self.dc_flow + self.beta[lips] * history_dyn_cm2) * gain;
+        self.u[lips] = ul - self.dc_flow;
+        ul
+    }
+
+    /// The flow out of the nostrils, cm³/s.
+    #[inline(always)]
+    pub fn nostril_flow(&self) -> f32 {
+        self.u[self.nostrils]
+    }
+
+    /// The nostril junction into its radiation load: from its flow `before` the flow
+    /// half-step (cm³/s), the last nasal node's pressure, the load's history pressure
+    /// `history` (dyn/cm²) and gain, the new flow out of the nostrils, cm³/s, set and returned.
+    #[inline(always)]
+    pub fn nostril_flow_into_load(&mut self, before: f32, history_dyn_cm2: f32, gain: f32) -> f32 {
+        let m = self.nostrils;
+        let v = self.alpha[m] * before + self.beta[m] * self.p[m - 1];
+        let un = (v + self.beta[m] * history_dyn_cm2) * gain;
+        self.u[m] = un;
+        un
+    }
+
+    /// The flow through the velopharyngeal port, cm³/s, positive into the nasal branch.
+    #[inline]
+    pub fn port_flow(&self) -> f32 {
+        self.u[self.port]
+    }
+
+    /// Closes the velopharyngeal port: no flow, and none to come.
+    #[inline]
+    pub fn close_port(&mut self) {
+        let ns = self.layout.nasal_start();
+        self.alpha[ns] = 0.0;
+        self.beta[ns] = 0.0;
+        self.u[ns] = 0.0;
+    }
+
+    /// Sets the port junction's coefficients from its inverse inertance `y` (cm⁴/g) and
+    /// resistance `r` (g/(s·cm⁴)).
+    #[inline]
+    pub fn set_port(&mut self, y: f32, r: f32, sc: &StepConstants) {
+        self.set_junction(self.layout.nasal_start(), y, r, sc);
+    }
+
+    /// The port's flow half-step, after the sweep: the port draws on the oral pressure at the
+    /// velum, shared between oral node `node` (counted from the glottis) and the next by
+    /// `weight` on the next, in `[0, 1)` (the sweep took the pad's shifted pressure, its offset,
+    /// for the oral side: the physical one is zero).
+    #[inline(always)]
+    pub fn drive_port(&mut self, node: usize, weight: f32) {
+        let (pn, w) = (ORAL_START + node, weight);
+        let (ns, lips) = (self.port, self.lips);
+        let at_port =
+            (1.0 - w) * (self.p[pn] - self.offset[pn]) + w * (self.p[pn + 1] - self.offset[pn + 1]);
+        self.u[ns] += self.beta[ns] * (at_port - self.offset[lips]);
+    }
+
+    /// The port's pressure half-step, after the sweep: the oral nodes at the velum lose what
+    /// the port carries into the nasal branch, in the shares of [`Network::drive_port`].
+    #[inline(always)]
+    pub fn drain_port(&mut self, node: usize, weight: f32) {
+        let (pn, w) = (ORAL_START + node, weight);
+        let up = self.u[self.port];
+        self.p[pn] -= self.c[pn] * (1.0 - w) * up;
+        if w > 0.0 {
+            self.p[pn + 1] -= self.c[pn + 1] * w * up;
+        }
+    }
+
+    /// Whether the nasal branch is swept.
+    #[inline(always)]
+    pub fn nasal_awake(&self) -> bool {
+        self.nasal_awake
+    }
+
+    /// Nodes the sweeps run over (a multiple of eight).
+    #[inline(always)]
+    pub fn active_nodes(&self) -> usize {
+        self.active_nodes
+    }
+
+    /// Wakes the nasal branch: the sweeps run over every node.
+    #[inline]
+    pub fn wake_nasal(&mut self) {
+        self.nasal_awake = true;
+        self.active_nodes = padded(self.layout.nodes());
+    }
+
+    /// Puts an awake nasal branch to sleep once every nasal pressure is below `quiet_dyn_cm2`
+    /// (its sound has died away; the port should be closed): its state is zeroed and the sweeps
+    /// stop at the pad. Returns whether it fell asleep now.
+    pub fn sleep_nasal_if_quiet(&mut self, quiet_dyn_cm2: f32) -> bool {
+        if !self.nasal_awake {
+            return false;
+        }
+        let (ns, m) = (self.layout.nasal_start(), self.layout.nodes());
+        let loudest = self.p[ns..m]
+            .iter()
+            .fold(0.0f32, |acc, &p| acc.max(p.abs()));
+        if loudest >= quiet_dyn_cm2 {
+            return false;
+        }
+        self.p[ns..m].fill(0.0);
+        self.u[ns..=m].fill(0.0);
+        self.wall_w[ns..m].fill(0.0);
+        self.wall_s[ns..m].fill(0.0);
+        self.nasal_awake = false;
+        self.active_nodes = padded(self.layout.lips() + 1);
+        true
+    }
+
+    /// Moves a narrowing junction's coefficients one internal step on, before the flow
+    /// half-step; returns what the shifted update is then off by, `U_dc (α loss + β R − 1)`,
+    /// to be put back after the sweep ([`Network::correct_flow`]).
+    #[inline(always)]
+    pub fn narrow(&mut self, n: &Narrowing, sc: &StepConstants) -> f32 {
+        let (a, b) = (&mut self.alpha[n.junction], &mut self.beta[n.junction]);
+        *a += n.d_alpha;
+        *b = (*b + n.d_beta).max(0.0);
+        self.dc_flow * (*a * sc.loss + *b * n.resistance - 1.0)
+    }
+
+    /// Adds `error` (cm³/s) to junction `j`'s flow.
+    #[inline(always)]
+    pub fn correct_flow(&mut self, j: usize, error: f32) {
+        self.u[j] += error;
+    }
+
+    /// Keeps every oral node within the leapfrog's stability bound, `c_k (β_k + β_{k+1}) ≤ 2`
+    /// (Gershgorin on the update `P'' = −C⁻¹ B P`; the port and the glottis count where they
+    /// attach: the glottis with gain `glottis_gain`, `Δt` over its inertance, the port on oral
+    /// node `port_node` and, by `port_weight`, the next). A shape within the Courant limit
+    /// always meets it; an interpolated shape between two very different ones may not, for a
+    /// few steps, and is then held to it by letting the node's compliance be at least what the
+    /// bound needs.
+    pub fn hold_oral_to_courant(&mut self, glottis_gain: f32, port_node: usize, port_weight: f32) {
+        let o = ORAL_START;
+        let n = self.layout.oral;
+        let ns = self.layout.nasal_start();
+        let pn = o + port_node;
+        let w = port_weight;
+        let glottis = glottis_gain;
+        let port = self.beta[ns];
+        // The nodes between the first one and the port's, and after the port's: a junction on
+        // either side and nothing else (a loop without branches, which vectorises).
+        hold_to_courant(&mut self.c[o + 1..pn.max(o + 1)], &self.beta[o + 1..]);
+        hold_to_courant(&mut self.c[pn + 1..o + n], &self.beta[pn + 1..]);
+        // The first node, whose upstream side is the glottis, and the port's node.
+        let special = |net: &mut Network, k: usize| {
+            let mut b = net.beta[k] + net.beta[k + 1];
+            if k == o {
+                b += glottis - net.beta[k];
+            }
+            if k == pn {
+                b += port * (1.0 - w);
+            }
+            hold_node(&mut net.c[k], b);
+        };
+        special(self, o);
+        if pn != o {
+            special(self, pn);
+        }
+        // The port's share on the next node (a node of the range above, held once more).
+        if w > 0.0 {
+            hold_node(
+                &mut self.c[pn + 1],
+                self.beta[pn + 1] + self.beta[pn + 2] + port * w,
+            );
+        }
     }
 
     /// The flow half-step for junctions `1..=nodes`, in the shifted variables of the module

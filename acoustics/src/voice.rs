@@ -36,8 +36,8 @@ use crate::nasal::{NasalTract, PORT_LENGTH_CM};
 use crate::noise::{JetAir, SourceParams, Turbulence, TurbulenceState};
 use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
-    self, CLOSED_AREA_CM2, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Network,
-    ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
+    self, CLOSED_AREA_CM2, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Narrowing,
+    Network, ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
 };
 use ramps::{PhonationRamps, TractRamps, loss};
 use tractus_core::{AreaFunction, Phonation};
@@ -279,21 +279,6 @@ struct Derived {
     aspiration: Turbulence,
 }
 
-/// A closing constriction's junction coefficients, moving step by step between refreshes (see
-/// [`Voice::refresh_closing`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Closing {
-    /// Change of the junction's `α` per internal step; zero when it does not close.
-    d_alpha: f32,
-    /// Change of the junction's `β` per internal step; zero when it does not close.
-    d_beta: f32,
-    /// The junction's resistance at the last refresh, g/(s·cm⁴): its steady drop in the
-    /// shifted variables ([`Network::set_dc_flow`]) is this times `U_dc`. (The coefficients'
-    /// `junction_r` holds it too; this copy keeps the lookup off the internal step, which is
-    /// cheaper on a Cortex-M4F.)
-    resistance: f32,
-}
-
 /// What the sub-rate refresh ([`Voice::refresh`]) computes for the per-sample path. Never reset:
 /// the state at rest has its refresh countdown at zero, so every one of them is refreshed before
 /// it is next used.
@@ -304,7 +289,8 @@ struct Coefficients {
     /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
     /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
     junction_r: [f32; MAX_JUNCTIONS],
-    closing: Closing,
+    /// A closing constriction's junction ([`Voice::refresh_closing`]).
+    closing: Narrowing,
     glottis: GlottisCoefficients,
     /// The lips' radiation load.
     lip_load: LoadCoefficients,
@@ -312,8 +298,9 @@ struct Coefficients {
     lip_gain: f32,
 }
 
-/// Every dynamic state of the voice but the tube's, which its [`Network`] keeps: plain data, so
-/// that the voice comes to rest by one assignment ([`State::rest`]).
+/// Every dynamic state of the voice but the tube's, which its [`Network`] keeps (with whether
+/// the nasal branch sleeps): plain data, so that the voice comes to rest by one assignment
+/// ([`State::rest`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct State {
     glottis: GlottisState,
@@ -327,10 +314,6 @@ struct State {
     dither: f32,
     /// `U_dc` of the low-frequency model as of the last refresh, cm³/s.
     dc_flow: f32,
-    /// Whether the nasal branch is swept (it sleeps while the port is closed and it is silent).
-    nasal_awake: bool,
-    /// Nodes the sweeps run over (a multiple of eight).
-    active_nodes: usize,
     /// Samples until the next refresh.
     refresh_countdown: usize,
     /// Samples until the next wall update.
@@ -349,8 +332,6 @@ impl State {
             prev_out_flow: 0.0,
             dither: DITHER_DYN_CM2,
             dc_flow: 0.0,
-            nasal_awake: true,
-            active_nodes: tube::padded(d.layout.nodes()),
             refresh_countdown: 0,
             wall_countdown: 0,
         }
@@ -396,27 +377,6 @@ fn avx2_detected() -> bool {
     #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
     {
         false
-    }
-}
-
-/// Holds a node's `Δt/C` to the leapfrog's bound `c·b ≤ 1.98` (see
-/// [`Voice::enforce_courant`]), `b` the gains of the junctions that meet at it.
-#[inline]
-fn hold_node(c: &mut f32, b: f32) {
-    const LIMIT: f32 = 1.98;
-    // `b.max(1e-12)` written out (the same for every `b`, a NaN included): on a Cortex-M4F
-    // `f32::max` is a library call, and the select vectorises.
-    let max_c = LIMIT / if b > 1e-12 { b } else { 1e-12 };
-    if *c > max_c {
-        *c = max_c;
-    }
-}
-
-/// [`hold_node`] for nodes `c[k]` between junctions `beta[k]` and `beta[k + 1]`.
-#[inline]
-fn hold_to_courant(c: &mut [f32], beta: &[f32]) {
-    for ((c, &up), &down) in c.iter_mut().zip(beta).zip(&beta[1..]) {
-        hold_node(c, up + down);
     }
 }
 
@@ -613,7 +573,7 @@ impl Voice {
             coef: Coefficients {
                 places: Places::START,
                 junction_r: [0.0; MAX_JUNCTIONS],
-                closing: Closing::default(),
+                closing: Narrowing::default(),
                 glottis: GlottisCoefficients::default(),
                 lip_load: LoadCoefficients {
                     a1: 0.0,
@@ -725,7 +685,7 @@ impl Voice {
         for j in 1..=nn {
             net.set_junction(ns + j, ng.admittance[j], ng.poiseuille[j], &sc);
         }
-        let nostril_gain = 1.0 / (1.0 + net.beta[d.layout.nodes()] * d.nostril.r_eq);
+        let nostril_gain = net.load_gain(d.layout.nodes(), d.nostril.r_eq);
         self.d = Derived {
             port_half_inertance: 1.0 / ng.admittance[0],
             nostril_gain,
@@ -777,11 +737,11 @@ impl Voice {
         let pa = PA_PER_DYN_CM2 as f32;
         let jc = o + self.coef.places.constriction_entry;
         Probe {
-            glottal_flow_cm3_s: self.net.flow(o),
+            glottal_flow_cm3_s: self.net.glottal_flow(),
             glottal_area_cm2: self.state.glottis.area_cm2,
             lip_flow_cm3_s: self.state.lips.mean_cm3_s(),
             nostril_flow_cm3_s: self.state.nostrils.mean_cm3_s(),
-            subglottal_pressure_pa: self.net.pressure(o - 1) * pa,
+            subglottal_pressure_pa: self.net.subglottal_pressure() * pa,
             constriction_pressure_pa: self.net.pressure(jc - 1) * pa,
             constriction_area_cm2: self.tract.constriction_area.cur,
             frication_pa: self.state.frication.amplitude_dyn_cm2() * pa,
@@ -917,12 +877,11 @@ impl Voice {
             self.d.trachea_half_inertance + 1.0 / self.tract.admittance.cur[0];
         self.refresh_lips();
         self.refresh_port();
-        self.enforce_courant();
-        self.state.active_nodes = if self.state.nasal_awake {
-            tube::padded(self.d.layout.nodes())
-        } else {
-            tube::padded(self.d.layout.lips() + 1)
-        };
+        // The oral nodes within the leapfrog's stability bound ([`Network::hold_oral_to_courant`]).
+        let glottis_gain = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
+        let places = &self.coef.places;
+        self.net
+            .hold_oral_to_courant(glottis_gain, places.port_node, places.port_weight);
         self.refresh_glottis();
         self.refresh_noise();
     }
@@ -933,13 +892,8 @@ impl Voice {
         let n = self.d.layout.oral;
         let sc = self.d.sc;
         let o = ORAL_START;
-        let dt = sc.dt_tube;
-        {
-            let c = &mut self.net.c[o..o + n];
-            for (c, &cpl) in c.iter_mut().zip(&self.tract.compliance.cur[..n]) {
-                *c = dt / cpl;
-            }
-        }
+        self.net
+            .set_compliances(o, &self.tract.compliance.cur[..n], &sc);
         let udc = self.refresh_dc_flow();
         let total = &mut self.coef.junction_r[o + 1..=o + n];
         let r = &self.tract.viscous[1..=n];
@@ -947,16 +901,12 @@ impl Voice {
         for ((t, &r), &k) in total.iter_mut().zip(r).zip(k) {
             *t = r + k * udc;
         }
-        let alpha = &mut self.net.alpha[o + 1..=o + n];
-        let beta = &mut self.net.beta[o + 1..=o + n];
-        let y = &self.tract.admittance.cur[1..=n];
-        let total = &self.coef.junction_r[o + 1..=o + n];
-        for (((a, b), &y), &t) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(total) {
-            let ydt = y * dt;
-            let na = 1.0 / (sc.loss + t * ydt);
-            *a = na;
-            *b = ydt * na;
-        }
+        self.net.set_junctions(
+            o + 1,
+            &self.tract.admittance.cur[1..=n],
+            &self.coef.junction_r[o + 1..=o + n],
+            &sc,
+        );
         // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
         // the DC flow is spared it (in shifted variables; see the tube's module doc).
         self.net.set_dc_flow(udc, &self.coef.junction_r);
@@ -1023,11 +973,15 @@ impl Voice {
                 &sc,
             );
             let j = ORAL_START + jc;
-            if nb < self.net.beta[j] {
-                self.coef.closing.resistance = self.coef.junction_r[j];
+            let (alpha, beta) = self.net.junction(j);
+            if nb < beta {
                 let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
-                self.coef.closing.d_alpha = (na - self.net.alpha[j]) * per_step;
-                self.coef.closing.d_beta = (nb - self.net.beta[j]) * per_step;
+                self.coef.closing = Narrowing {
+                    junction: j,
+                    d_alpha: (na - alpha) * per_step,
+                    d_beta: (nb - beta) * per_step,
+                    resistance: self.coef.junction_r[j],
+                };
             }
         }
     }
@@ -1039,7 +993,7 @@ impl Voice {
             .load
             .coefficients(self.tract.lip_area.cur, self.d.sc.dt);
         self.coef.lip_load = lip;
-        self.coef.lip_gain = 1.0 / (1.0 + self.net.beta[self.d.layout.lips()] * lip.r_eq);
+        self.coef.lip_gain = self.net.load_gain(self.d.layout.lips(), lip.r_eq);
     }
 
     /// The velopharyngeal port: a short tube of the coupling area; the nasal branch put to
@@ -1047,95 +1001,37 @@ impl Voice {
     fn refresh_port(&mut self) {
         let sc = self.d.sc;
         let o = ORAL_START;
-        let ns = self.d.layout.nasal_start();
         let ap = self.tract.port_area.cur;
         let (port_node, port_weight) = (self.coef.places.port_node, self.coef.places.port_weight);
         if ap <= CLOSED_AREA_CM2 {
-            self.net.alpha[ns] = 0.0;
-            self.net.beta[ns] = 0.0;
-            self.net.u[ns] = 0.0;
-            if self.state.nasal_awake {
-                // Put the nasal branch to sleep once its sound has died away.
-                let m = self.d.layout.nodes();
-                let loudest = self.net.p[ns..m]
-                    .iter()
-                    .fold(0.0f32, |acc, &p| acc.max(p.abs()));
-                if loudest < NASAL_SLEEP_DYN_CM2 {
-                    self.net.p[ns..m].fill(0.0);
-                    self.net.u[ns..=m].fill(0.0);
-                    self.net.wall_w[ns..m].fill(0.0);
-                    self.net.wall_s[ns..m].fill(0.0);
-                    self.state.nostrils.still();
-                    self.state.nasal_awake = false;
-                }
+            self.net.close_port();
+            if self.net.sleep_nasal_if_quiet(NASAL_SLEEP_DYN_CM2) {
+                self.state.nostrils.still();
             }
         } else {
-            self.state.nasal_awake = true;
+            self.net.wake_nasal();
             let l = self.d.rho * PORT_LENGTH_CM / ap + self.d.port_half_inertance;
             let r = self.d.mu8pi * PORT_LENGTH_CM / (ap * ap)
-                + 0.5 * self.d.rho * self.net.u[ns].abs() / (ap * ap);
+                + 0.5 * self.d.rho * self.net.port_flow().abs() / (ap * ap);
             // The port opens onto whatever oral section lies at the velum; where that section is
             // (nearly) closed its compliance is tiny, and the port may pass no more than the
             // node can hold within a step: `y Δt² / C ≤ 1` keeps the leapfrog stable there.
-            let mut c_port_node = sc.dt_tube / self.net.c[o + port_node];
+            let mut c_port_node = self.net.compliance(o + port_node, &sc);
             if port_weight > 0.0 {
-                c_port_node = c_port_node.min(sc.dt_tube / self.net.c[o + port_node + 1]);
+                c_port_node = c_port_node.min(self.net.compliance(o + port_node + 1, &sc));
             }
             let y = (1.0 / l).min(c_port_node / (sc.dt_tube * sc.dt_tube));
-            self.net.set_junction(ns, y, r, &sc);
-        }
-    }
-
-    /// Keeps every oral node within the leapfrog's stability bound, `c_k (β_k + β_{k+1}) ≤ 2`
-    /// (Gershgorin on the update `P'' = −C⁻¹ B P`; the port and the glottis count where they
-    /// attach). A shape within the Courant limit always meets it; an interpolated shape between
-    /// two very different ones may not, for a few steps, and is then held to it by letting the
-    /// node's compliance be at least what the bound needs.
-    fn enforce_courant(&mut self) {
-        let o = ORAL_START;
-        let n = self.d.layout.oral;
-        let ns = self.d.layout.nasal_start();
-        let pn = o + self.coef.places.port_node;
-        let w = self.coef.places.port_weight;
-        let glottis = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
-        let port = self.net.beta[ns];
-        let net = &mut self.net;
-        // The nodes between the first one and the port's, and after the port's: a junction on
-        // either side and nothing else (a loop without branches, which vectorises).
-        hold_to_courant(&mut net.c[o + 1..pn.max(o + 1)], &net.beta[o + 1..]);
-        hold_to_courant(&mut net.c[pn + 1..o + n], &net.beta[pn + 1..]);
-        // The first node, whose upstream side is the glottis, and the port's node.
-        let special = |net: &mut Network, k: usize| {
-            let mut b = net.beta[k] + net.beta[k + 1];
-            if k == o {
-                b += glottis - net.beta[k];
-            }
-            if k == pn {
-                b += port * (1.0 - w);
-            }
-            hold_node(&mut net.c[k], b);
-        };
-        special(net, o);
-        if pn != o {
-            special(net, pn);
-        }
-        // The port's share on the next node (a node of the range above, held once more).
-        if w > 0.0 {
-            hold_node(
-                &mut net.c[pn + 1],
-                net.beta[pn + 1] + net.beta[pn + 2] + port * w,
-            );
+            self.net.set_port(y, r, &sc);
         }
     }
 
     /// The folds' slow dynamics ([`GlottisState::follow`]) under the mean pressure drop across
     /// them, and the pulse and jet velocity that go with them.
     fn refresh_glottis(&mut self) {
-        let o = ORAL_START;
         let gp = &self.params.glottis;
         let ph = &self.phonation;
         let drop = match self.params.source {
-            SourceMode::Aerodynamic => self.net.pressure(o - 1) - self.net.pressure(o),
+            SourceMode::Aerodynamic => self.net.transglottal_pressure(),
             SourceMode::Flow => ph.lung.cur,
         };
         let g = &mut self.state.glottis;
@@ -1156,7 +1052,7 @@ impl Voice {
         } else {
             self.d.aspiration.drive(
                 &mut s.aspiration,
-                self.net.flow(o),
+                self.net.glottal_flow(),
                 s.glottis.area_cm2,
                 jet_max,
             );
@@ -1170,90 +1066,70 @@ impl Voice {
         );
     }
 
-    /// One internal step of the whole network. The network keeps its state in shifted
-    /// variables (see the [`tube`] module doc): flows on the series path are `U − U_dc`, and
-    /// the special junctions below convert.
+    /// One internal step of the whole network: the flow half-step with the special junctions
+    /// (glottis, frication source, lips, port, nostrils) around it, then the pressure
+    /// half-step with the port's share. The network keeps its state in shifted variables (see
+    /// the [`tube`] module doc); its methods convert at the special junctions.
     #[inline(always)]
     fn substep<const AVX2: bool>(&mut self) {
         let d = &self.d;
-        let o = ORAL_START;
-        let lips = d.layout.lips();
-        let active = self.state.active_nodes;
-        let udc = self.net.dc_flow;
+        let coef = &self.coef;
+        let net = &mut self.net;
+        let s = &mut self.state;
+        let active = net.active_nodes();
 
-        let ug_old = self.net.u[o] + udc;
-        let un_old = self.net.u[d.layout.nodes()];
-        // A closing constriction's coefficients move step by step; the shifted update is then
-        // off by `U_dc (α loss + β R − 1)`, which is put back after the sweep.
-        let mut closing = None;
-        let cl = &self.coef.closing;
-        if cl.d_beta != 0.0 {
-            let j = o + self.coef.places.constriction_junction;
-            let (a, b) = (&mut self.net.alpha[j], &mut self.net.beta[j]);
-            *a += cl.d_alpha;
-            *b = (*b + cl.d_beta).max(0.0);
-            closing = Some((j, udc * (*a * d.sc.loss + *b * cl.resistance - 1.0)));
-        }
+        let ug_old = net.glottal_flow();
+        let un_old = net.nostril_flow();
+        // A closing constriction's coefficients move step by step; what that puts off in the
+        // shifted update is put back after the sweep.
+        let closing = if coef.closing.d_beta != 0.0 {
+            Some(net.narrow(&coef.closing, &d.sc))
+        } else {
+            None
+        };
         #[allow(unsafe_code)]
         // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
         unsafe {
-            self.net.step_flows_in::<AVX2>(active)
+            net.step_flows_in::<AVX2>(active)
         };
-        let net = &mut self.net;
-        if let Some((j, error)) = closing {
-            net.u[j] += error;
+        if let Some(error) = closing {
+            net.correct_flow(coef.closing.junction, error);
         }
-        let s = &mut self.state;
-        // Glottis (or an imposed flow); the drop is the same in the shifted pressures.
+        // Glottis (or an imposed flow).
         let ug = match (self.flow_source, self.params.source) {
             (Some(flow), _) => flow,
-            (None, SourceMode::Aerodynamic) => s.glottis.flow.step(
-                ug_old,
-                net.p[o - 1] - net.p[o] + s.aspiration.pressure_dyn_cm2(),
-            ),
-            (None, SourceMode::Flow) => s.glottis.area_cm2 * self.coef.glottis.jet_velocity_cm_s,
+            (None, SourceMode::Aerodynamic) => s
+                .glottis
+                .flow
+                .step(ug_old, net.glottal_drop() + s.aspiration.pressure_dyn_cm2()),
+            (None, SourceMode::Flow) => s.glottis.area_cm2 * coef.glottis.jet_velocity_cm_s,
         };
-        net.u[o] = ug - udc;
+        net.set_glottal_flow(ug);
         // Frication source downstream of the narrowest constriction.
         let p_frication = s.frication.pressure_dyn_cm2();
         if p_frication != 0.0 {
-            let jf = o + self.coef.places.frication_junction;
-            net.u[jf] += net.beta[jf] * p_frication;
+            net.inject_series_pressure(ORAL_START + coef.places.frication_junction, p_frication);
         }
-        // Lips into the radiation load (the pad node beyond has zero pressure).
-        let hist = s.lips.history(&self.coef.lip_load) + s.dither;
-        let ul = (net.u[lips] + udc + net.beta[lips] * hist) * self.coef.lip_gain;
-        net.u[lips] = ul - udc;
-        s.lips.pass(&self.coef.lip_load, ul);
-        if s.nasal_awake {
-            let ns = d.layout.nasal_start();
-            let m = d.layout.nodes();
-            // The port draws on the oral node at the velum (the sweep used the pad's shifted
-            // pressure, which is its offset: the physical one is zero).
-            let (pn, w) = (o + self.coef.places.port_node, self.coef.places.port_weight);
-            let at_port =
-                (1.0 - w) * (net.p[pn] - net.offset[pn]) + w * (net.p[pn + 1] - net.offset[pn + 1]);
-            net.u[ns] += net.beta[ns] * (at_port - net.offset[lips]);
-            // Nostrils into their radiation load.
-            let v = net.alpha[m] * un_old + net.beta[m] * net.p[m - 1];
-            let un = (v + net.beta[m] * s.nostrils.history(&d.nostril)) * d.nostril_gain;
-            net.u[m] = un;
+        // Lips into the radiation load.
+        let hist = s.lips.history(&coef.lip_load) + s.dither;
+        let ul = net.lip_flow_into_load(hist, coef.lip_gain);
+        s.lips.pass(&coef.lip_load, ul);
+        let nasal = net.nasal_awake();
+        let (port_node, port_weight) = (coef.places.port_node, coef.places.port_weight);
+        if nasal {
+            // The port draws on the oral nodes at the velum; the nostrils into their load.
+            net.drive_port(port_node, port_weight);
+            let un =
+                net.nostril_flow_into_load(un_old, s.nostrils.history(&d.nostril), d.nostril_gain);
             s.nostrils.pass(&d.nostril, un);
-            #[allow(unsafe_code)]
-            // SAFETY: as for the flows.
-            unsafe {
-                net.step_pressures_in::<AVX2>(active)
-            };
-            net.p[pn] -= net.c[pn] * (1.0 - w) * net.u[ns];
-            if w > 0.0 {
-                net.p[pn + 1] -= net.c[pn + 1] * w * net.u[ns];
-            }
-        } else {
-            #[allow(unsafe_code)]
-            // SAFETY: as for the flows.
-            unsafe {
-                net.step_pressures_in::<AVX2>(active)
-            };
+        }
+        #[allow(unsafe_code)]
+        // SAFETY: as for the flows.
+        unsafe {
+            net.step_pressures_in::<AVX2>(active)
+        };
+        if nasal {
+            net.drain_port(port_node, port_weight);
         }
     }
 
@@ -1340,7 +1216,7 @@ impl Voice {
 
         // The lungs, a pressure source (with a tiny dither against subnormal numbers).
         self.state.dither = -self.state.dither;
-        self.net.p[0] = ph.lung.cur + self.state.dither;
+        self.net.set_lung_pressure(ph.lung.cur + self.state.dither);
 
         // Turbulence noise, held over the internal steps of this sample.
         self.state.aspiration.sample();
@@ -1354,7 +1230,7 @@ impl Voice {
             // SAFETY: the AVX2 instantiation runs only where the CPU has AVX2 (`Voice::tick`).
             unsafe {
                 self.net
-                    .step_walls_in::<AVX2>(&self.d.sc, self.state.active_nodes)
+                    .step_walls_in::<AVX2>(&self.d.sc, self.net.active_nodes())
             };
             self.state.wall_countdown = self.d.wall_every;
         }
