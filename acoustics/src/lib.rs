@@ -11,6 +11,7 @@
 //! - [`noise`]: turbulence noise sources (frication, aspiration);
 //! - [`radiation`]: lip and nostril radiation loads and the far-field pressure;
 //! - [`nasal`]: the nasal tract (speaker data) joined at the velopharyngeal port;
+//! - [`port`]: the velopharyngeal port, its place on the tube's grid and its junction;
 //! - [`constants`]: air, the Sondhi & Schroeter loss model, the piston radiation load.
 //!
 //! Frequency domain and analysis:
@@ -34,6 +35,7 @@ pub mod glottis;
 pub mod lpc;
 pub mod nasal;
 pub mod noise;
+pub mod port;
 pub mod radiation;
 pub mod roots;
 pub mod synthesizer;

@@ -5,7 +5,8 @@
 //! [`AreaFunction`](tractus_core::AreaFunction) as its nasal coupling: a tube of that area and
 //! [`PORT_LENGTH_CM`] joins the oral tract at `port_from_glottis_cm` to the first nasal section.
 //! The branch radiates at the nostrils through the same parallel R–L
-//! piston load as the mouth.
+//! piston load as the mouth. Where the port sits on the tube's grid, and its junction, are in
+//! [`port`](crate::port).
 //!
 //! The default is a generic adult male nasal tract of 11.4 cm. Its shape follows the classic
 //! descriptions used in tube models: a narrow nasopharynx behind the port, a main cavity of about

@@ -55,6 +55,7 @@
 //! Units: cgs (cm, g, s; dyn/cm² = 0.1 Pa; cm³/s).
 
 use crate::constants::{Air, SondhiSchroeter};
+use crate::port::PortPlace;
 
 /// Most internal oral sections.
 pub const MAX_ORAL: usize = 48;
@@ -533,11 +534,11 @@ impl Network {
         (self.alpha[j], self.beta[j])
     }
 
-    /// Node `k`'s compliance as the step sees it, cm⁵/dyn: `Δt/c_k`, after any hold to the
-    /// stability bound ([`Network::hold_oral_to_courant`]).
+    /// Oral node `node`'s compliance (counted from the glottis) as the step sees it, cm⁵/dyn:
+    /// `Δt/c_k`, after any hold to the stability bound ([`Network::hold_oral_to_courant`]).
     #[inline]
-    pub fn compliance(&self, k: usize, sc: &StepConstants) -> f32 {
-        sc.dt_tube / self.c[k]
+    pub fn oral_compliance(&self, node: usize, sc: &StepConstants) -> f32 {
+        sc.dt_tube / self.c[ORAL_START + node]
     }
 
     /// The factor `1/(1 + β R_eq)` that takes junction `j`'s flow into a radiation load of
@@ -647,12 +648,11 @@ impl Network {
     }
 
     /// The port's flow half-step, after the sweep: the port draws on the oral pressure at the
-    /// velum, shared between oral node `node` (counted from the glottis) and the next by
-    /// `weight` on the next, in `[0, 1)` (the sweep took the pad's shifted pressure, its offset,
-    /// for the oral side: the physical one is zero).
+    /// velum, shared between the two oral nodes of its `place` (the sweep took the pad's
+    /// shifted pressure, its offset, for the oral side: the physical one is zero).
     #[inline(always)]
-    pub fn drive_port(&mut self, node: usize, weight: f32) {
-        let (pn, w) = (ORAL_START + node, weight);
+    pub fn drive_port(&mut self, place: &PortPlace) {
+        let (pn, w) = (ORAL_START + place.node, place.weight);
         let (ns, lips) = (self.port, self.lips);
         let at_port =
             (1.0 - w) * (self.p[pn] - self.offset[pn]) + w * (self.p[pn + 1] - self.offset[pn + 1]);
@@ -662,8 +662,8 @@ impl Network {
     /// The port's pressure half-step, after the sweep: the oral nodes at the velum lose what
     /// the port carries into the nasal branch, in the shares of [`Network::drive_port`].
     #[inline(always)]
-    pub fn drain_port(&mut self, node: usize, weight: f32) {
-        let (pn, w) = (ORAL_START + node, weight);
+    pub fn drain_port(&mut self, place: &PortPlace) {
+        let (pn, w) = (ORAL_START + place.node, place.weight);
         let up = self.u[self.port];
         self.p[pn] -= self.c[pn] * (1.0 - w) * up;
         if w > 0.0 {
@@ -732,17 +732,16 @@ impl Network {
 
     /// Keeps every oral node within the leapfrog's stability bound, `c_k (β_k + β_{k+1}) ≤ 2`
     /// (Gershgorin on the update `P'' = −C⁻¹ B P`; the port and the glottis count where they
-    /// attach: the glottis with gain `glottis_gain`, `Δt` over its inertance, the port on oral
-    /// node `port_node` and, by `port_weight`, the next). A shape within the Courant limit
-    /// always meets it; an interpolated shape between two very different ones may not, for a
-    /// few steps, and is then held to it by letting the node's compliance be at least what the
-    /// bound needs.
-    pub fn hold_oral_to_courant(&mut self, glottis_gain: f32, port_node: usize, port_weight: f32) {
+    /// attach: the glottis with gain `glottis_gain`, `Δt` over its inertance, the port on the
+    /// oral nodes of its `place`). A shape within the Courant limit always meets it; an
+    /// interpolated shape between two very different ones may not, for a few steps, and is then
+    /// held to it by letting the node's compliance be at least what the bound needs.
+    pub fn hold_oral_to_courant(&mut self, glottis_gain: f32, place: &PortPlace) {
         let o = ORAL_START;
         let n = self.layout.oral;
         let ns = self.layout.nasal_start();
-        let pn = o + port_node;
-        let w = port_weight;
+        let pn = o + place.node;
+        let w = place.weight;
         let glottis = glottis_gain;
         let port = self.beta[ns];
         // The nodes between the first one and the port's, and after the port's: a junction on

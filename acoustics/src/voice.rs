@@ -32,12 +32,13 @@ mod ramps;
 
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
 use crate::glottis::{FlowConstants, GlottisCoefficients, GlottisParams, GlottisState};
-use crate::nasal::{NasalTract, PORT_LENGTH_CM};
+use crate::nasal::NasalTract;
 use crate::noise::{JetAir, SourceParams, Turbulence, TurbulenceState};
+use crate::port::{Port, PortPlace};
 use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
-    self, CLOSED_AREA_CM2, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Narrowing,
-    Network, ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
+    self, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Narrowing, Network,
+    ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
 };
 use ramps::{PhonationRamps, TractRamps, loss};
 use tractus_core::{AreaFunction, Phonation};
@@ -193,14 +194,6 @@ pub struct Probe {
     pub dc_flow_cm3_s: f32,
 }
 
-/// Smallest mean area of the oral node the velopharyngeal port opens into, cm²: where the
-/// tract is closed at the velum, the port opens behind the closure instead.
-const PORT_NODE_MIN_AREA_CM2: f32 = 0.05;
-
-/// Mean area the nodes between a port moved behind a closure and its place at the velum must
-/// have for it to move back, cm² (four times [`PORT_NODE_MIN_AREA_CM2`]: a hysteresis).
-const PORT_NODE_RETURN_AREA_CM2: f32 = 0.2;
-
 /// Largest output magnitude accepted before the guard trips, Pa (a 194 dB sound).
 const RUNAWAY_PA: f32 = 1e5;
 
@@ -215,10 +208,6 @@ const REFRESH_RATE_HZ: f64 = 1378.125;
 /// lets the hold between updates act as a negative damping of the formants.
 const WALL_RATE_HZ: f64 = 11_025.0;
 
-/// Nasal pressure below which a closed-off nasal branch is put to sleep, dyn/cm² (154 dB below
-/// 1 Pa: far below anything audible).
-const NASAL_SLEEP_DYN_CM2: f32 = 1e-3;
-
 /// Tiny alternating pressure (dyn/cm²) fed in at the lungs and lips so that no state decays into
 /// subnormal numbers (which stall some FPUs); 1e-6 dyn/cm² is 260 dB below speech.
 const DITHER_DYN_CM2: f32 = 1e-6;
@@ -231,9 +220,7 @@ struct Places {
     constriction_entry: usize,
     constriction_junction: usize,
     frication_junction: usize,
-    port_node: usize,
-    /// The share of the port on the node after `port_node`, in [0, 1).
-    port_weight: f32,
+    port: PortPlace,
 }
 
 impl Places {
@@ -242,8 +229,7 @@ impl Places {
         constriction_entry: 1,
         constriction_junction: 1,
         frication_junction: 1,
-        port_node: 0,
-        port_weight: 0.0,
+        port: PortPlace::START,
     };
 }
 
@@ -269,7 +255,8 @@ struct Derived {
     load: LoadConstants,
     nostril: LoadCoefficients,
     nostril_gain: f32,
-    port_half_inertance: f32,
+    /// The velopharyngeal port's junction.
+    port: Port,
     far_field: f32,
     rho: f32,
     mu8pi: f32,
@@ -542,7 +529,7 @@ impl VoiceParams {
             load,
             nostril,
             nostril_gain: 0.0,
-            port_half_inertance: 0.0,
+            port: Port::new(rho as f32, 0.0, 0.0),
             far_field: far_field_gain(&self.air, self.listening_distance_cm as f64) as f32,
             rho: rho as f32,
             mu8pi: (8.0 * core::f64::consts::PI * self.air.viscosity_dyn_s_cm2) as f32,
@@ -687,7 +674,7 @@ impl Voice {
         }
         let nostril_gain = net.load_gain(d.layout.nodes(), d.nostril.r_eq);
         self.d = Derived {
-            port_half_inertance: 1.0 / ng.admittance[0],
+            port: Port::new(d.rho, d.mu8pi, 1.0 / ng.admittance[0]),
             nostril_gain,
             ..d
         };
@@ -822,48 +809,22 @@ impl Voice {
         a_c
     }
 
-    /// Places the velopharyngeal port on the target's grid of sections of `dx` cm.
+    /// Places the velopharyngeal port on the target's grid of sections of `dx` cm
+    /// ([`PortPlace::find`]).
     fn place_port(&mut self, dx: f32) {
-        let n = self.d.layout.oral;
-        // The port opens at the velum; where the tongue closes the tract there (a dorsal
-        // closure on the velum), it opens into the first open node behind the closure, the
-        // pharynx: a node inside the closure has almost no volume, and flow from the nasal
-        // branch into it would have nowhere to go.
-        // The velum's place counted in node centres: the port is shared by the two nodes around
-        // it in proportion to its place between them, so that it moves smoothly as the tract's
-        // length changes (on a single node it stepped from node to node, and clicked).
-        let at = self.params.nasal.port_from_glottis_cm / dx - 0.5;
-        let velum = (at.max(0.0) as usize).min(n - 1);
-        let mut port = velum;
         let c = self.params.air.sound_speed_cm_s as f32;
         let rho_c2 = self.d.rho * c * c;
         // A node's mean area, cm², from its compliance.
         let geo = &self.tract.geo;
         let area = |k: usize| geo.compliance[k] * rho_c2 / dx;
-        if let Some(k) = (0..=port)
-            .rev()
-            .find(|&k| area(k) >= PORT_NODE_MIN_AREA_CM2)
-        {
-            port = k;
-        }
-        // Back toward the velum only over nodes open wide: a dorsum grazing the velum closes
-        // the tract one frame and not the next, and the port would jump between the nodes on
-        // either side of it, each jump a step in the pressure that drives the nasal branch.
-        let current = self.pending.port_node;
-        let wide = |k: usize| area(k) >= PORT_NODE_RETURN_AREA_CM2;
-        if port > current && !self.fresh && !(current + 1..=port).all(wide) {
-            port = current;
-        }
-        self.pending.port_node = port;
-        // Shared only where the port is at the velum, and with the next node only as far as
-        // that node is open (in full from the return area up), so that the share grows and
-        // shrinks with it rather than switching.
-        self.pending.port_weight = if port == velum && port + 1 < n {
-            let opened = (area(port + 1) / PORT_NODE_RETURN_AREA_CM2).clamp(0.0, 1.0);
-            (at - velum as f32).clamp(0.0, 1.0) * opened
-        } else {
-            0.0
-        };
+        let previous = (!self.fresh).then_some(self.pending.port.node);
+        self.pending.port = PortPlace::find(
+            self.params.nasal.port_from_glottis_cm,
+            dx,
+            self.d.layout.oral,
+            area,
+            previous,
+        );
     }
 
     /// The sub-rate refresh: steps the geometry ramps once and recomputes every
@@ -879,9 +840,8 @@ impl Voice {
         self.refresh_port();
         // The oral nodes within the leapfrog's stability bound ([`Network::hold_oral_to_courant`]).
         let glottis_gain = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
-        let places = &self.coef.places;
         self.net
-            .hold_oral_to_courant(glottis_gain, places.port_node, places.port_weight);
+            .hold_oral_to_courant(glottis_gain, &self.coef.places.port);
         self.refresh_glottis();
         self.refresh_noise();
     }
@@ -996,32 +956,12 @@ impl Voice {
         self.coef.lip_gain = self.net.load_gain(self.d.layout.lips(), lip.r_eq);
     }
 
-    /// The velopharyngeal port: a short tube of the coupling area; the nasal branch put to
-    /// sleep once the port is closed and its sound has died away.
+    /// The velopharyngeal port's junction at the current coupling area ([`Port::refresh`]).
     fn refresh_port(&mut self) {
-        let sc = self.d.sc;
-        let o = ORAL_START;
         let ap = self.tract.port_area.cur;
-        let (port_node, port_weight) = (self.coef.places.port_node, self.coef.places.port_weight);
-        if ap <= CLOSED_AREA_CM2 {
-            self.net.close_port();
-            if self.net.sleep_nasal_if_quiet(NASAL_SLEEP_DYN_CM2) {
-                self.state.nostrils.still();
-            }
-        } else {
-            self.net.wake_nasal();
-            let l = self.d.rho * PORT_LENGTH_CM / ap + self.d.port_half_inertance;
-            let r = self.d.mu8pi * PORT_LENGTH_CM / (ap * ap)
-                + 0.5 * self.d.rho * self.net.port_flow().abs() / (ap * ap);
-            // The port opens onto whatever oral section lies at the velum; where that section is
-            // (nearly) closed its compliance is tiny, and the port may pass no more than the
-            // node can hold within a step: `y Δt² / C ≤ 1` keeps the leapfrog stable there.
-            let mut c_port_node = self.net.compliance(o + port_node, &sc);
-            if port_weight > 0.0 {
-                c_port_node = c_port_node.min(self.net.compliance(o + port_node + 1, &sc));
-            }
-            let y = (1.0 / l).min(c_port_node / (sc.dt_tube * sc.dt_tube));
-            self.net.set_port(y, r, &sc);
+        let place = &self.coef.places.port;
+        if self.d.port.refresh(&mut self.net, ap, place, &self.d.sc) {
+            self.state.nostrils.still();
         }
     }
 
@@ -1115,10 +1055,9 @@ impl Voice {
         let ul = net.lip_flow_into_load(hist, coef.lip_gain);
         s.lips.pass(&coef.lip_load, ul);
         let nasal = net.nasal_awake();
-        let (port_node, port_weight) = (coef.places.port_node, coef.places.port_weight);
         if nasal {
             // The port draws on the oral nodes at the velum; the nostrils into their load.
-            net.drive_port(port_node, port_weight);
+            net.drive_port(&coef.places.port);
             let un =
                 net.nostril_flow_into_load(un_old, s.nostrils.history(&d.nostril), d.nostril_gain);
             s.nostrils.pass(&d.nostril, un);
@@ -1129,7 +1068,7 @@ impl Voice {
             net.step_pressures_in::<AVX2>(active)
         };
         if nasal {
-            net.drain_port(port_node, port_weight);
+            net.drain_port(&coef.places.port);
         }
     }
 
