@@ -651,7 +651,7 @@ impl Network {
     /// velum, shared between the two oral nodes of its `place` (the sweep took the pad's
     /// shifted pressure, its offset, for the oral side: the physical one is zero).
     #[inline(always)]
-    pub fn drive_port(&mut self, place: &PortPlace) {
+    pub fn drive_port(&mut self, place: PortPlace) {
         let (pn, w) = (ORAL_START + place.node, place.weight);
         let (ns, lips) = (self.port, self.lips);
         let at_port =
@@ -662,7 +662,7 @@ impl Network {
     /// The port's pressure half-step, after the sweep: the oral nodes at the velum lose what
     /// the port carries into the nasal branch, in the shares of [`Network::drive_port`].
     #[inline(always)]
-    pub fn drain_port(&mut self, place: &PortPlace) {
+    pub fn drain_port(&mut self, place: PortPlace) {
         let (pn, w) = (ORAL_START + place.node, place.weight);
         let up = self.u[self.port];
         self.p[pn] -= self.c[pn] * (1.0 - w) * up;

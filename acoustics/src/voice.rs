@@ -1055,9 +1055,10 @@ impl Voice {
         let ul = net.lip_flow_into_load(hist, coef.lip_gain);
         s.lips.pass(&coef.lip_load, ul);
         let nasal = net.nasal_awake();
+        let port = coef.places.port;
         if nasal {
             // The port draws on the oral nodes at the velum; the nostrils into their load.
-            net.drive_port(&coef.places.port);
+            net.drive_port(port);
             let un =
                 net.nostril_flow_into_load(un_old, s.nostrils.history(&d.nostril), d.nostril_gain);
             s.nostrils.pass(&d.nostril, un);
@@ -1068,7 +1069,7 @@ impl Voice {
             net.step_pressures_in::<AVX2>(active)
         };
         if nasal {
-            net.drain_port(&coef.places.port);
+            net.drain_port(port);
         }
     }
 
