@@ -29,6 +29,11 @@
 //! solved semi-implicitly: backward Euler in the resistances with the kinetic resistance taken at
 //! the previous flow, which is unconditionally stable and exact for steady flow.
 //!
+//! **Rates.** At the voice's sub-rate the low-passed transglottal pressure follows the drop and
+//! sets the vibration amplitude ([`GlottisState::follow`]), and the pulse and the ideal flow
+//! source's jet velocity follow ([`GlottisCoefficients`]); each audio sample the phase advances
+//! and the area and its flow equation are set ([`GlottisState::advance`]).
+//!
 //! **Aspiration.** Turbulence at the glottis is a series pressure source by the law of
 //! [`noise`](crate::noise), with the glottal area and flow.
 //!

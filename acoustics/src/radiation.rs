@@ -14,6 +14,10 @@
 //! is `p(t) = ρ/(4π r) · dU/dt` (a simple source on a baffle, Flanagan 1972 §3.4; Stevens 1998
 //! "Acoustic Phonetics" §3.5). The mouth and nostril flows add.
 //!
+//! **Outflow.** An [`Outflow`] keeps an opening's load state (the inertance flow) and its flow
+//! averaged over the internal steps of each audio sample (a boxcar before the far-field
+//! derivative).
+//!
 //! Units: cgs (cm, g, s; dyn/cm² for pressure, cm³/s for flow).
 
 use crate::constants::{Air, radiation_inertance, radiation_resistance};

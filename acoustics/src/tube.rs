@@ -736,7 +736,7 @@ impl Network {
     /// oral nodes of its `place`). A shape within the Courant limit always meets it; an
     /// interpolated shape between two very different ones may not, for a few steps, and is then
     /// held to it by letting the node's compliance be at least what the bound needs.
-    pub fn hold_oral_to_courant(&mut self, glottis_gain: f32, place: &PortPlace) {
+    pub fn hold_oral_to_courant(&mut self, glottis_gain: f32, place: PortPlace) {
         let o = ORAL_START;
         let n = self.layout.oral;
         let ns = self.layout.nasal_start();

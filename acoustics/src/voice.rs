@@ -16,6 +16,17 @@
 //! 5. the lips and nostrils radiate through piston loads, and the output is the far-field sound
 //!    pressure at `listening_distance_cm` ([`radiation`](crate::radiation)).
 //!
+//! **Parts.** The voice keeps its parameters (the validated [`VoiceParams`] and what is derived
+//! from them, fixed once it is built) apart from what changes: the approach to the current target
+//! (the tract's per-section quantities ramping over the frame's refreshes, the phonation over its
+//! samples: `voice/ramps.rs`), the coefficients the sub-rate refresh computes for the per-sample
+//! path, and the dynamic state, the tube's in its [`Network`] and the rest one `Copy` value that
+//! comes to rest in one assignment. A refresh is a sequence of named steps, each next to its
+//! physics: the ramps, the tract's junctions at the DC flow of the low-frequency model, a
+//! closing constriction's steps, the lip load, the velopharyngeal port ([`port`](crate::port)),
+//! the Courant hold, the folds' slow dynamics ([`glottis`](crate::glottis)) and the noise
+//! sources' amplitudes ([`noise`](crate::noise)).
+//!
 //! Real-time contract: after [`Voice::new`] nothing allocates, locks or panics; `process` on a
 //! block equals `tick` sample by sample; `reset` reproduces a run bit for bit; a non-finite value
 //! anywhere resets the acoustic state to silence and raises [`Voice::fault`].
@@ -838,10 +849,11 @@ impl Voice {
             self.d.trachea_half_inertance + 1.0 / self.tract.admittance.cur[0];
         self.refresh_lips();
         self.refresh_port();
-        // The oral nodes within the leapfrog's stability bound ([`Network::hold_oral_to_courant`]).
+        // The oral nodes within the leapfrog's stability bound, the glottis and the port counted
+        // where they attach.
         let glottis_gain = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
         self.net
-            .hold_oral_to_courant(glottis_gain, &self.coef.places.port);
+            .hold_oral_to_courant(glottis_gain, self.coef.places.port);
         self.refresh_glottis();
         self.refresh_noise();
     }
