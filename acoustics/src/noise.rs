@@ -314,6 +314,46 @@ mod tests {
     }
 
     #[test]
+    fn a_turbulence_source_draws_noise_only_while_it_sounds() {
+        let law = SourceParams {
+            efficiency: 0.05,
+            critical_reynolds: 1800.0,
+        };
+        let air = JetAir {
+            density_over_c: 1.14e-3 / 35_000.0,
+            kinematic_viscosity: 1.86e-4 / 1.14e-3,
+        };
+        let source = Turbulence::new(law, air, 5000.0, 44_100.0, 7);
+        let mut a = source.rest();
+        // 10 cm³/s through 1 cm² is below the critical Reynolds number: silent, nothing drawn.
+        source.drive(&mut a, 10.0, 1.0, 1e5);
+        assert_eq!(a.amplitude_dyn_cm2(), 0.0);
+        assert_eq!(a.sample(), 0.0);
+        // A jet: the law's amplitude.
+        source.drive(&mut a, 400.0, 0.1, 1e5);
+        let amp = source_amplitude(
+            &law,
+            400.0,
+            0.1,
+            air.density_over_c,
+            air.kinematic_viscosity,
+            1e5,
+        );
+        assert!(amp > 0.0);
+        assert_eq!(a.amplitude_dyn_cm2(), amp);
+        let noisy: [u32; 64] = core::array::from_fn(|_| a.sample().to_bits());
+        assert_eq!(a.pressure_dyn_cm2().to_bits(), noisy[63]);
+        assert!(noisy.iter().any(|&x| f32::from_bits(x) != 0.0));
+        // A source from rest driven at once draws the same noise: the silent sample drew none.
+        let mut b = source.rest();
+        source.drive(&mut b, 400.0, 0.1, 1e5);
+        let again: [u32; 64] = core::array::from_fn(|_| b.sample().to_bits());
+        assert_eq!(noisy, again);
+        b.silence();
+        assert_eq!(b.sample(), 0.0);
+    }
+
+    #[test]
     fn source_is_silent_below_critical_reynolds_and_grows_with_velocity() {
         let p = SourceParams {
             efficiency: 0.05,

@@ -191,6 +191,24 @@ mod tests {
     }
 
     #[test]
+    fn an_outflow_averages_the_flows_of_a_sample_and_starts_again() {
+        let load = LoadCoefficients::new(&Air::default(), 3.0, 1.0 / 88_200.0);
+        let mut out = Outflow::default();
+        out.pass(&load, 100.0);
+        out.pass(&load, 200.0);
+        assert_eq!(out.average(0.5), 150.0);
+        assert_eq!(out.mean_cm3_s(), 150.0);
+        out.pass(&load, 40.0);
+        assert_eq!(out.average(1.0), 40.0);
+        // The load's inertance flow carries over from sample to sample, charged by the flow.
+        let charged = load.update(load.update(load.update(0.0, 100.0), 200.0), 40.0);
+        assert_eq!(out.history(&load), load.history(charged));
+        assert!(out.history(&load) > 0.0);
+        out.still();
+        assert_eq!(out.history(&load), 0.0);
+    }
+
+    #[test]
     fn far_field_gain_at_one_metre() {
         // 1.14e-3 / (4 pi 100) dyn/cm² per cm³/s² = 9.07e-7, i.e. 9.07e-8 Pa.
         let g = far_field_gain(&Air::default(), 100.0);
