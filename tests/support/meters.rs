@@ -31,14 +31,20 @@
 //! - Spectral flatness of [f] (Stevens 1998, *Acoustic Phonetics*, ch. 8: a labiodental's noise
 //!   has no front-cavity resonance, a flat spectrum): the highest point of the same Welch
 //!   spectrum over 1–8 kHz against its mean power there, dB.
-//! - Periodicity, the voicing meter: the signal band-passed to 60 Hz–1 kHz (fourth-order
-//!   Butterworth high- and low-pass: the voice bar and the first formant stay; frication and
-//!   aspiration, mostly above, and the slow drift of the radiated mean flow, below, go), then the normalised cross-correlation of a 10 ms window with the same
-//!   window shifted by a lag of 1/300 to 1/70 s (the range of f0), its largest value over the
-//!   lags (the cross-correlation method of Boersma's 1993 pitch analysis, without its octave
-//!   costs). A frame is *periodic* when that value is above [`PERIODIC`] = 0.5 and the
-//!   band-passed level is within [`VOICING_FLOOR_DB`] of the vowel's; unvoiced noise stays near
-//!   0.2, a glottal pulse train above 0.8.
+//! - Periodicity, the voicing meter: the signal band-passed to 150 Hz–1 kHz (fourth-order
+//!   Butterworth high- and low-pass: the voice's harmonics up to the first formant stay;
+//!   frication and aspiration, mostly above, and the slow drift of the radiated mean flow,
+//!   below, go), then the normalised cross-correlation of a 15 ms window with the same window
+//!   shifted by a lag of 1/300 to 1/70 s (the range of f0), its largest value over those lags
+//!   (the cross-correlation method of Boersma 1993, "Accurate short-term analysis of the
+//!   fundamental frequency and the harmonics-to-noise ratio of a sampled sound", with one
+//!   octave check instead of his path costs: the value counts only where it beats every
+//!   shorter lag from 0.5 ms, so that noise ringing in a narrow first formant, which
+//!   correlates at each multiple of the formant's period, is not taken for a voice). A window
+//!   is *periodic* when that value is above [`PERIODIC`] = 0.5 and its band-passed level is
+//!   within [`VOICING_FLOOR_DB`] of the vowel's. The onset of voicing it finds can come up to
+//!   about a window early when loud voicing follows weak noise, since the correlation weighs
+//!   the window's samples by their energy.
 //! - Voice onset time (Lisker & Abramson 1964, "A cross-language study of voicing in initial
 //!   stops", Word 20): from the burst to the onset of voicing, the start of the run of periodic
 //!   frames (1 ms hops) that continues into the following vowel; negative when voicing carries
@@ -85,9 +91,11 @@ pub const HOLD_FRACTION: f32 = 0.5;
 /// Longest vowel span measured on either side of a consonant, s.
 pub const VOWEL_SPAN_S: f64 = 0.1;
 /// The voicing meter's band, Hz: above the slow drift of the radiated flow (a change of the
-/// mean flow radiates below 50 Hz, and in a voiceless fricative it carries most of the power),
-/// below most of the frication and aspiration noise.
-pub const VOICING_BAND_HZ: (f64, f64) = (60.0, 1000.0);
+/// mean flow radiates below 50 Hz, and in a voiceless fricative or an aspiration it carries
+/// most of the power), below most of the frication and aspiration noise.
+pub const VOICING_BAND_HZ: (f64, f64) = (150.0, 1000.0);
+/// The voicing meter's window, s.
+pub const VOICING_WINDOW_S: f64 = 0.015;
 /// Periodicity above which a frame is voiced.
 pub const PERIODIC: f64 = 0.5;
 /// A periodic frame counts as voiced only within this many dB of the vowel's band-passed level.
@@ -575,6 +583,33 @@ pub fn butterworth4(x: &[f32], fs: f64, fc_hz: f64, high: bool) -> Vec<f32> {
     y.into_iter().map(|v| v as f32).collect()
 }
 
+/// The periodicity of `x` at sample `a` (module doc): the largest normalised
+/// cross-correlation between the window of [`VOICING_WINDOW_S`] from `a` and the same window
+/// shifted by a lag of 1/300 to 1/70 s; 0 where that is no larger than the largest over the
+/// shorter lags from 0.5 ms (the best period is then a formant's ringing, not a voice's), or
+/// where the windows run past `x`.
+pub fn max_periodicity(x: &[f32], fs: f64, a: usize) -> f64 {
+    let w = (VOICING_WINDOW_S * fs).round() as usize;
+    let short = (0.0005 * fs).round() as usize;
+    let (lag0, lag1) = ((fs / 300.0) as usize, (fs / 70.0).ceil() as usize);
+    if a + w + lag1 > x.len() {
+        return 0.0;
+    }
+    let head = &x[a..a + w];
+    let e0: f64 = head.iter().map(|&v| (v as f64).powi(2)).sum();
+    let r = |lag: usize| {
+        let (mut xy, mut e1) = (0.0, 0.0);
+        for (&p, &q) in head.iter().zip(&x[a + lag..a + lag + w]) {
+            xy += p as f64 * q as f64;
+            e1 += q as f64 * q as f64;
+        }
+        xy / (e0 * e1).sqrt().max(1e-30)
+    };
+    let voice = (lag0..=lag1).map(r).fold(0.0, f64::max);
+    let formant = (short..lag0).map(r).fold(0.0, f64::max);
+    if voice > formant { voice } else { 0.0 }
+}
+
 /// The voicing meter's view of an utterance: its signal band-passed to 60 Hz–1 kHz.
 pub struct Voicing {
     fs: f64,
@@ -601,31 +636,17 @@ impl Voicing {
         Voicing { fs, low, vowel_db }
     }
 
-    /// Periodicity of the 10 ms window starting at `t` s (module doc), 0 where the window is
+    /// Periodicity of the window starting at `t` s (module doc), 0 where the window is
     /// quieter than the voicing floor or runs past the signal.
     pub fn periodicity(&self, t: f64) -> f64 {
-        let w = (0.01 * self.fs).round() as usize;
-        let (lag0, lag1) = ((self.fs / 300.0) as usize, (self.fs / 70.0).ceil() as usize);
+        let w = (VOICING_WINDOW_S * self.fs).round() as usize;
         let a = (t * self.fs).round().max(0.0) as usize;
-        if a + w + lag1 > self.low.len() {
+        if a + w > self.low.len()
+            || db(rms(&self.low[a..a + w]).max(1e-12), 1.0) < self.vowel_db - VOICING_FLOOR_DB
+        {
             return 0.0;
         }
-        let x = &self.low[a..a + w];
-        if db(rms(x).max(1e-12), 1.0) < self.vowel_db - VOICING_FLOOR_DB {
-            return 0.0;
-        }
-        let e0: f64 = x.iter().map(|&v| (v as f64).powi(2)).sum();
-        let mut best: f64 = 0.0;
-        for lag in lag0..=lag1 {
-            let y = &self.low[a + lag..a + lag + w];
-            let (mut xy, mut e1) = (0.0, 0.0);
-            for (&p, &q) in x.iter().zip(y) {
-                xy += p as f64 * q as f64;
-                e1 += q as f64 * q as f64;
-            }
-            best = best.max(xy / (e0 * e1).sqrt().max(1e-30));
-        }
-        best
+        max_periodicity(&self.low, self.fs, a)
     }
 
     /// Whether the window at `t` is periodic.
@@ -633,12 +654,13 @@ impl Voicing {
         self.periodicity(t) > PERIODIC
     }
 
-    /// Fraction of 10 ms windows, hopped by 5 ms, over `[t0, t1 − 10 ms]` that are periodic.
+    /// Fraction of the windows starting every 5 ms from `t0` and ending by `t1` that are
+    /// periodic.
     pub fn voiced_fraction(&self, t0: f64, t1: f64) -> f64 {
         let mut n = 0;
         let mut on = 0;
         let mut t = t0;
-        while t + 0.01 <= t1 + 1e-9 {
+        while t + VOICING_WINDOW_S <= t1 + 1e-9 {
             n += 1;
             on += self.voiced(t) as usize;
             t += 0.005;
@@ -756,6 +778,62 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// The names of the measures.
+pub mod name {
+    /// The span of the audible frames.
+    pub const AUDIBLE: &str = "audible duration";
+    /// The rendering's length with its tail.
+    pub const RENDERED: &str = "rendered duration";
+    /// A fricative's narrowest section against its vowels'.
+    pub const NARROWEST: &str = "narrowest re vowels' narrowest";
+    /// How long a fricative's tract closes within its hold.
+    pub const CLOSED: &str = "closed within hold";
+    /// The quietest 10 ms frame between the vowels and the hold, re the hold's level.
+    pub const GAP: &str = "deepest 10 ms frame re hold";
+    /// Where that frame is.
+    pub const GAP_AT: &str = "  ... at time";
+    /// A fricative's hold RMS re the vowel's.
+    pub const LEVEL: &str = "RMS re vowel";
+    /// A fricative's spectral centroid over 0.5–11 kHz (0.5–7.6 kHz at 16 kHz).
+    pub const CENTROID: &str = "centroid 0.5–11 kHz (16 k: –7.6)";
+    /// The centroid over the band common to both rates.
+    pub const CENTROID_COMMON: &str = "centroid 0.5–7.6 kHz (both rates)";
+    /// The highest point of a fricative's spectrum re its mean.
+    pub const PEAK: &str = "peak re mean 1–8 kHz";
+    /// Where that point is.
+    pub const PEAK_AT: &str = "  ... at";
+    /// The fraction of a fricative's hold that is periodic.
+    pub const PERIODIC_FRACTION: &str = "periodic fraction of hold";
+    /// A stop's closure.
+    pub const CLOSURE: &str = "closure";
+    /// The largest step at the closure's onset re the vowel's.
+    pub const CLICK: &str = "closure-onset step re vowel's";
+    /// Voice onset time.
+    pub const VOT: &str = "voice onset time";
+    /// The aspiration's RMS re the vowel's.
+    pub const ASPIRATION: &str = "aspiration RMS re vowel";
+    /// The aspiration's fraction of power above 2 kHz.
+    pub const ASPIRATION_HIGH: &str = "aspiration power above 2 kHz";
+    /// The burst spectrum's tilt.
+    pub const TILT: &str = "burst tilt 1.5–5 kHz";
+    /// The burst spectrum's compactness.
+    pub const COMPACTNESS: &str = "burst compactness 1–5 kHz";
+    /// The burst spectrum's highest point over 1–5 kHz.
+    pub const BURST_PEAK: &str = "burst peak";
+    /// The following vowel's F2.
+    pub const VOWEL_F2: &str = "vowel F2 after";
+    /// The following vowel's F3.
+    pub const VOWEL_F3: &str = "vowel F3 after";
+    /// A nasal's murmur RMS re the vowel's.
+    pub const MURMUR: &str = "murmur RMS re vowel";
+    /// F2 at a nasal's release re the following vowel's.
+    pub const F2_RELEASE: &str = "F2 at release re vowel";
+    /// F3 − F2 at a nasal's release re the following vowel's.
+    pub const PINCH: &str = "F3−F2 at release re vowel's";
+    /// F2 at a nasal's release.
+    pub const F2_AT_RELEASE: &str = "F2 at release";
+}
+
 const NO_MORE_THAN: f64 = f64::NEG_INFINITY;
 const NO_LESS_THAN: f64 = f64::INFINITY;
 
@@ -768,6 +846,8 @@ pub struct Report {
     pub fs: u32,
     /// The segments, when the utterance is a VCV.
     pub vcv: Option<Vcv>,
+    /// Why a three-phoneme utterance could not be segmented as a VCV.
+    pub error: Option<String>,
     /// The measures, in order.
     pub measures: Vec<Measure>,
 }
@@ -789,12 +869,18 @@ impl Report {
     /// One line per measure.
     pub fn show(&self) -> String {
         let mut s = format!("[{}] {} Hz", self.text, self.fs);
+        if let Some(e) = &self.error {
+            s += &format!(" (not measured: {e})");
+        }
         if let Some(v) = &self.vcv {
+            if !v.hold_in_trace {
+                s += " (no constriction: the score's hold)";
+            }
             s += &format!(
                 ": approach {:.0} ms, {} {:.0}–{:.0} ms, release {:.0} ms, vowels {:.1} dB",
                 1e3 * v.span.0,
                 match v.manner {
-                    Manner::Stop | Manner::Nasal => "closure",
+                    Manner::Stop | Manner::Nasal => name::CLOSURE,
                     _ => "hold",
                 },
                 1e3 * v.hold.0,
@@ -815,19 +901,18 @@ impl Report {
 pub fn report(u: &Utterance) -> Report {
     let mut m = vec![];
     let (a0, a1) = audible_span(u);
-    m.push(Measure::new("audible duration", a1 - a0, "s", None));
-    m.push(Measure::new("rendered duration", u.duration_s(), "s", None));
+    m.push(Measure::new(name::AUDIBLE, a1 - a0, "s", None));
+    m.push(Measure::new(name::RENDERED, u.duration_s(), "s", None));
     let seg = vcv(u);
     let vcv = match seg {
         Ok(s) => s,
         Err(e) => {
-            if phonemes::parse(&u.text).is_ok_and(|p| p.len() == 3) {
-                println!("[{}] at {} Hz: {e}", u.text, u.fs);
-            }
+            let three = phonemes::parse(&u.text).is_ok_and(|p| p.len() == 3);
             return Report {
                 text: u.text.clone(),
                 fs: u.fs,
                 vcv: None,
+                error: three.then(|| format!("[{}] at {} Hz: {e}", u.text, u.fs)),
                 measures: m,
             };
         }
@@ -839,31 +924,32 @@ pub fn report(u: &Utterance) -> Report {
         Manner::Fricative => {
             let sibilant = matches!(s.consonant, "s" | "z" | "ʃ" | "ʒ");
             m.push(Measure::new(
-                "narrowest re vowels' narrowest",
+                name::NARROWEST,
                 s.narrowest_cm2 / s.vowel_narrowest_cm2,
                 "",
                 Some((0.0, HOLD_FRACTION as f64)),
             ));
             m.push(Measure::new(
-                "closed within hold",
+                name::CLOSED,
                 1e3 * s.closed_s,
                 "ms",
                 Some((0.0, 0.0)),
             ));
-            let (gap, _) = deepest_gap(u, s);
+            let (gap, gap_at) = deepest_gap(u, s);
             m.push(Measure::new(
-                "deepest 10 ms frame re hold",
+                name::GAP,
                 gap,
                 "dB",
                 Some((-10.0, NO_LESS_THAN)),
             ));
+            m.push(Measure::new(name::GAP_AT, 1e3 * gap_at, "ms", None));
             let level = u.level_db(s.hold.0, s.hold.1) - s.vowel_db;
             let range = if sibilant {
                 (-18.0, -5.0)
             } else {
                 (-30.0, -12.0)
             };
-            m.push(Measure::new("RMS re vowel", level, "dB", Some(range)));
+            m.push(Measure::new(name::LEVEL, level, "dB", Some(range)));
             let (f, p) = welch(u.span(s.hold.0, s.hold.1), fs, 0.01);
             let top = band_top(fs, 11_025.0);
             let c = spectral_centroid(&f, &p, 500.0, top);
@@ -872,32 +958,23 @@ pub fn report(u: &Utterance) -> Report {
                 ("ʃ", _) => Some((3000.0, 5000.0)),
                 _ => None,
             };
+            m.push(Measure::new(name::CENTROID, c, "Hz", range));
             m.push(Measure::new(
-                if u.fs > 30_000 {
-                    "centroid 0.5–11 kHz"
-                } else {
-                    "centroid 0.5–7.6 kHz"
-                },
-                c,
-                "Hz",
-                range,
-            ));
-            m.push(Measure::new(
-                "centroid 0.5–7.6 kHz (both rates)",
+                name::CENTROID_COMMON,
                 spectral_centroid(&f, &p, 500.0, 7600.0),
                 "Hz",
                 None,
             ));
             let (peak, at) = peak_over_mean_db(&f, &p, 1000.0, band_top(fs, 8000.0));
             m.push(Measure::new(
-                "peak re mean 1–8 kHz",
+                name::PEAK,
                 peak,
                 "dB",
                 (s.consonant == "f").then_some((NO_MORE_THAN, 10.0)),
             ));
-            m.push(Measure::new("  ... at", at, "Hz", None));
+            m.push(Measure::new(name::PEAK_AT, at, "Hz", None));
             m.push(Measure::new(
-                "periodic fraction of hold",
+                name::PERIODIC_FRACTION,
                 voicing.voiced_fraction(s.hold.0, s.hold.1),
                 "",
                 s.voiced.then_some((0.5, 1.0)),
@@ -905,18 +982,13 @@ pub fn report(u: &Utterance) -> Report {
         }
         Manner::Stop => {
             m.push(Measure::new(
-                "closure",
+                name::CLOSURE,
                 1e3 * (s.hold.1 - s.hold.0),
                 "ms",
                 None,
             ));
             let click = click_ratio(u, s);
-            m.push(Measure::new(
-                "closure-onset step re vowel's",
-                click,
-                "",
-                Some((0.0, 1.0)),
-            ));
+            m.push(Measure::new(name::CLICK, click, "", Some((0.0, 1.0))));
             let t_vowel = s.vowels[1].0 + 0.5 * (s.vowels[1].1 - s.vowels[1].0);
             let onset = voicing.onset(s.release, t_vowel);
             let vot = onset.map_or(f64::NAN, |t| 1e3 * (t - s.release));
@@ -925,7 +997,7 @@ pub fn report(u: &Utterance) -> Report {
             } else {
                 (40.0, 100.0)
             };
-            m.push(Measure::new("voice onset time", vot, "ms", Some(range)));
+            m.push(Measure::new(name::VOT, vot, "ms", Some(range)));
             if !s.voiced {
                 let end = onset.unwrap_or(t_vowel);
                 let (a, b) = (s.release + 0.01, end);
@@ -939,13 +1011,13 @@ pub fn report(u: &Utterance) -> Report {
                 };
                 let vowel_high = fraction_above(u.span(s.vowels[1].0, s.vowels[1].1), fs, 2000.0);
                 m.push(Measure::new(
-                    "aspiration RMS re vowel",
+                    name::ASPIRATION,
                     level,
                     "dB",
                     Some((-30.0, NO_LESS_THAN)),
                 ));
                 m.push(Measure::new(
-                    "aspiration power above 2 kHz",
+                    name::ASPIRATION_HIGH,
                     high,
                     "",
                     Some((vowel_high, 1.0)),
@@ -956,7 +1028,7 @@ pub fn report(u: &Utterance) -> Report {
             let (compact, peak) = compactness(&f, &p, 1000.0, 5000.0);
             let place = place_of(s.consonant);
             m.push(Measure::new(
-                "burst tilt 1.5–5 kHz",
+                name::TILT,
                 tilt,
                 "dB/kHz",
                 match place {
@@ -966,7 +1038,7 @@ pub fn report(u: &Utterance) -> Report {
                 },
             ));
             m.push(Measure::new(
-                "burst compactness 1–5 kHz",
+                name::COMPACTNESS,
                 compact,
                 "",
                 Some(match place {
@@ -976,18 +1048,18 @@ pub fn report(u: &Utterance) -> Report {
             ));
             let (f2, f3) = vowel_after(u, s);
             m.push(Measure::new(
-                "burst peak",
+                name::BURST_PEAK,
                 peak,
                 "Hz",
                 (place == Place::Velar).then_some((0.9 * f2, 1.1 * f3)),
             ));
-            m.push(Measure::new("vowel F2 after", f2, "Hz", None));
-            m.push(Measure::new("vowel F3 after", f3, "Hz", None));
+            m.push(Measure::new(name::VOWEL_F2, f2, "Hz", None));
+            m.push(Measure::new(name::VOWEL_F3, f3, "Hz", None));
         }
         Manner::Nasal => {
             let murmur = u.level_db(s.hold.0 + 0.02, s.hold.1 - 0.02) - s.vowel_db;
             m.push(Measure::new(
-                "murmur RMS re vowel",
+                name::MURMUR,
                 murmur,
                 "dB",
                 Some((-25.0, NO_LESS_THAN)),
@@ -996,7 +1068,7 @@ pub fn report(u: &Utterance) -> Report {
             let (b2, b3) = track_back(u, s.vowels[1].0, s.hold.1 + 0.02, (v2, v3));
             let place = place_of(s.consonant);
             m.push(Measure::new(
-                "F2 at release re vowel",
+                name::F2_RELEASE,
                 b2 - v2,
                 "Hz",
                 match place {
@@ -1006,13 +1078,13 @@ pub fn report(u: &Utterance) -> Report {
                 },
             ));
             m.push(Measure::new(
-                "F3−F2 at release re vowel's",
+                name::PINCH,
                 (b3 - b2) / (v3 - v2),
                 "",
                 (place == Place::Velar).then_some((0.0, 0.6)),
             ));
-            m.push(Measure::new("F2 at release", b2, "Hz", None));
-            m.push(Measure::new("vowel F2 after", v2, "Hz", None));
+            m.push(Measure::new(name::F2_AT_RELEASE, b2, "Hz", None));
+            m.push(Measure::new(name::VOWEL_F2, v2, "Hz", None));
         }
         Manner::Other => {}
     }
@@ -1020,6 +1092,7 @@ pub fn report(u: &Utterance) -> Report {
         text: u.text.clone(),
         fs: u.fs,
         vcv: Some(vcv),
+        error: None,
         measures: m,
     }
 }
@@ -1063,8 +1136,11 @@ pub fn erb_hz(f_hz: f64) -> f64 {
 
 /// The criteria that compare utterances among `reports`, for those present: [s] above [ʃ] in
 /// the same vowels (by 1.5 kHz at 44.1 kHz; at 16 kHz, whose band stops short of much of [s]'s
-/// noise, above it), each fricative's centroid over the common band 0.5–7.6 kHz the same at
-/// 16 kHz as at 44.1 kHz within one ERB, and [ŋ]'s F2 and F3 closer at the release than [n]'s.
+/// noise, above it), [ŋ]'s F2 and F3 closer at the release than [n]'s, and each fricative's
+/// centroid over the common band 0.5–7.6 kHz at 16 kHz against 44.1 kHz's. For [s] that must
+/// agree within one ERB at 44.1 kHz's value: it stands in at 16 kHz for the 5.5–8 kHz range of
+/// recordings measured to 11 kHz, which a band ending at 8 kHz cannot show; the others are
+/// reported.
 pub fn comparisons(reports: &[Report]) -> Vec<(String, Measure)> {
     let find = |text: &str, fs: u32| reports.iter().find(|r| r.text == text && r.fs == fs);
     let mut out = vec![];
@@ -1077,11 +1153,7 @@ pub fn comparisons(reports: &[Report]) -> Vec<(String, Measure)> {
     for v in ["a", "i", "u", "e", "o"] {
         for &fs in &rates {
             let wide = fs > 30_000;
-            let key = if wide {
-                "centroid 0.5–11 kHz"
-            } else {
-                "centroid 0.5–7.6 kHz"
-            };
+            let key = name::CENTROID;
             if let (Some(s), Some(sh)) =
                 (find(&format!("{v}s{v}"), fs), find(&format!("{v}ʃ{v}"), fs))
                 && let (Some(a), Some(b)) = (s.get(key), sh.get(key))
@@ -1098,31 +1170,28 @@ pub fn comparisons(reports: &[Report]) -> Vec<(String, Measure)> {
             }
             if let (Some(n), Some(ng)) =
                 (find(&format!("{v}n{v}"), fs), find(&format!("{v}ŋ{v}"), fs))
-                && let (Some(a), Some(b)) = (
-                    n.get("F3−F2 at release re vowel's"),
-                    ng.get("F3−F2 at release re vowel's"),
-                )
+                && let (Some(a), Some(b)) = (n.get(name::PINCH), ng.get(name::PINCH))
             {
                 out.push((
                     format!("[{v}ŋ{v}] − [{v}n{v}] {fs} Hz"),
-                    Measure::new(
-                        "F3−F2 at release re vowel's",
-                        b - a,
-                        "",
-                        Some((NO_MORE_THAN, 0.0)),
-                    ),
+                    Measure::new(name::PINCH, b - a, "", Some((NO_MORE_THAN, 0.0))),
                 ));
             }
         }
     }
     for r in reports.iter().filter(|r| r.fs == 16_000) {
-        let key = "centroid 0.5–7.6 kHz (both rates)";
+        let key = name::CENTROID_COMMON;
         if let (Some(wide), Some(c16)) =
             (find(&r.text, 44_100).and_then(|w| w.get(key)), r.get(key))
         {
             out.push((
                 format!("[{}] 16 kHz − 44.1 kHz", r.text),
-                Measure::new(key, c16 - wide, "Hz", Some((-erb_hz(wide), erb_hz(wide)))),
+                Measure::new(
+                    key,
+                    c16 - wide,
+                    "Hz",
+                    (r.text.chars().nth(1) == Some('s')).then_some((-erb_hz(wide), erb_hz(wide))),
+                ),
             ));
         }
     }

@@ -1,0 +1,309 @@
+//! Consonants a listener can tell apart, measured on the audio of `say` at 44.1 and 16 kHz: the
+//! acceptance measures of issue 11, each test one of its "Done when" lines.
+//!
+//! - Fricatives [s z ʃ f v] between [a a], [i i] and [u u]: the constriction forms without
+//!   closing; no 10 ms frame between the vowel and the hold more than 10 dB below the hold; RMS
+//!   re the vowel [s z ʃ] −18 to −5 dB, [f v] −30 to −12 dB (recorded English: sibilants about
+//!   10–15 dB, non-sibilants about 20–25 dB below the vowel, Jongman, Wayland & Wong 2000,
+//!   JASA 108:1252); centroid over 0.5–11 kHz [s] 5.5–8 kHz, [ʃ] 3–5 kHz and at least 1.5 kHz
+//!   below [s] (their [s] 6.1 kHz, [ʃ] 4.2 kHz); [f] without a spectral peak 10 dB above its
+//!   1–8 kHz mean; [z v] periodic through at least half the hold.
+//! - Stops [p t k b d g] in [aCa]: voice onset time [p t k] 40–100 ms with aspiration noise,
+//!   [b d g] at most 25 ms (Lisker & Abramson 1964, English: 58, 70, 80 ms and 1, 5, 21 ms);
+//!   the burst's spectrum by place (Stevens & Blumstein 1978: labial diffuse-flat or falling,
+//!   alveolar diffuse-rising, velar compact with its peak between the vowel's F2 and F3); no
+//!   sample-to-sample step at the closure's onset larger than the vowel's largest.
+//! - Nasals [m n ŋ] in [aCa]: a murmur within 25 dB of the vowel; F2 at the release below the
+//!   vowel's for [m], above for [n] (the labial and alveolar loci of Delattre, Liberman & Cooper
+//!   1955), F2 and F3 pinched together for [ŋ] (to less than 0.6 of their distance in the vowel,
+//!   and closer than [n]'s).
+//! - Rate: "h ə l o" audible for 0.45–0.75 s, [aka] for 0.45–0.7 s.
+//!
+//! `tests/support/meters.rs` defines every measure and how the segments are found in the
+//! trace; `cargo run --release --example consonant_report` prints the same table for any
+//! utterances. Each utterance is rendered once and shared by the tests;
+//! `cargo test --release --test consonants -- --nocapture` prints every number.
+
+#[path = "support/meters.rs"]
+mod meters;
+
+use meters::{Report, name};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+const RATES: [u32; 2] = [44_100, 16_000];
+const CONTEXTS: [&str; 3] = ["a", "i", "u"];
+const FRICATIVES: [&str; 5] = ["s", "z", "ʃ", "f", "v"];
+const STOPS: [&str; 6] = ["p", "t", "k", "b", "d", "g"];
+const NASALS: [&str; 3] = ["m", "n", "ŋ"];
+
+type Cell = Arc<OnceLock<Arc<Report>>>;
+
+/// The report of `text` at `fs`, rendered and measured on first use.
+fn report(text: &str, fs: u32) -> Arc<Report> {
+    static CACHE: OnceLock<Mutex<HashMap<(String, u32), Cell>>> = OnceLock::new();
+    let cell = CACHE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap()
+        .entry((text.to_string(), fs))
+        .or_default()
+        .clone();
+    cell.get_or_init(|| Arc::new(meters::report(&meters::say(text, fs))))
+        .clone()
+}
+
+fn vcvs(vowels: &[&str], consonants: &[&str]) -> Vec<String> {
+    vowels
+        .iter()
+        .flat_map(|v| consonants.iter().map(move |c| format!("{v}{c}{v}")))
+        .collect()
+}
+
+/// Prints `names` of every utterance of `texts` at both rates, and returns each failure
+/// (a measure out of range, or an utterance that could not be segmented).
+fn check(texts: &[String], names: &[&str]) -> Vec<String> {
+    let mut failures = vec![];
+    for fs in RATES {
+        for text in texts {
+            let r = report(text, fs);
+            if let Some(e) = &r.error {
+                println!("{e}");
+                failures.push(e.clone());
+                continue;
+            }
+            let hold = match &r.vcv {
+                Some(v) if !v.hold_in_trace => " (no constriction: the score's hold)",
+                _ => "",
+            };
+            println!("[{text}] {fs} Hz{hold}");
+            for m in r.measures.iter().filter(|m| names.contains(&m.name)) {
+                println!("  {:<34} {}", m.name, m.show());
+                if !m.passes() {
+                    failures.push(format!("[{text}] {fs} Hz {}: {}", m.name, m.show()));
+                }
+            }
+        }
+    }
+    failures
+}
+
+fn verdict(what: &str, failures: Vec<String>) {
+    assert!(
+        failures.is_empty(),
+        "{what}: {} failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// The comparisons among `texts` (at both rates) whose description contains one of `names`.
+fn compare(texts: &[String], names: &[&str]) -> Vec<String> {
+    let reports: Vec<Report> = RATES
+        .iter()
+        .flat_map(|&fs| texts.iter().map(move |t| (t, fs)))
+        .map(|(t, fs)| {
+            let r = report(t, fs);
+            Report {
+                text: r.text.clone(),
+                fs: r.fs,
+                vcv: None,
+                error: None,
+                measures: r.measures.clone(),
+            }
+        })
+        .collect();
+    let mut failures = vec![];
+    for (what, m) in meters::comparisons(&reports) {
+        if names.contains(&m.name) {
+            println!("{what}: {} {}", m.name, m.show());
+            if !m.passes() {
+                failures.push(format!("{what}: {} {}", m.name, m.show()));
+            }
+        }
+    }
+    failures
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fricatives.
+
+#[test]
+fn fricatives_narrow_the_tract_without_closing_it() {
+    let texts = vcvs(&CONTEXTS, &FRICATIVES);
+    verdict(
+        "fricative constrictions",
+        check(&texts, &[name::NARROWEST, name::CLOSED]),
+    );
+}
+
+#[test]
+fn fricative_noise_follows_the_vowel_without_a_gap() {
+    let texts = vcvs(&CONTEXTS, &FRICATIVES);
+    verdict("gaps", check(&texts, &[name::GAP, name::GAP_AT]));
+}
+
+#[test]
+fn fricatives_are_as_loud_as_recorded_ones_re_their_vowels() {
+    let texts = vcvs(&CONTEXTS, &FRICATIVES);
+    verdict("fricative levels", check(&texts, &[name::LEVEL]));
+}
+
+#[test]
+fn s_is_higher_than_sh_by_its_spectral_centroid() {
+    let texts = vcvs(&CONTEXTS, &["s", "ʃ"]);
+    let mut failures = check(&texts, &[name::CENTROID, name::CENTROID_COMMON]);
+    failures.extend(compare(&texts, &[name::CENTROID, name::CENTROID_COMMON]));
+    verdict("sibilant centroids", failures);
+}
+
+#[test]
+fn f_has_a_flat_noise_spectrum() {
+    let texts = vcvs(&CONTEXTS, &["f"]);
+    verdict("[f] flatness", check(&texts, &[name::PEAK, name::PEAK_AT]));
+}
+
+#[test]
+fn voiced_fricatives_are_periodic_through_half_their_hold() {
+    // The voiceless ones are printed beside them: the meter must tell the two apart.
+    let texts = vcvs(&CONTEXTS, &FRICATIVES);
+    verdict("voicing", check(&texts, &[name::PERIODIC_FRACTION]));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stops.
+
+#[test]
+fn voiceless_stops_aspirate_for_40_to_100_ms() {
+    let texts = vcvs(&["a"], &["p", "t", "k"]);
+    verdict(
+        "voiceless stops",
+        check(
+            &texts,
+            &[name::VOT, name::ASPIRATION, name::ASPIRATION_HIGH],
+        ),
+    );
+}
+
+#[test]
+fn voiced_stops_voice_within_25_ms_of_the_release() {
+    let texts = vcvs(&["a"], &["b", "d", "g"]);
+    verdict("voiced stops", check(&texts, &[name::VOT]));
+}
+
+#[test]
+fn bursts_follow_the_place_of_articulation() {
+    let texts = vcvs(&["a"], &STOPS);
+    verdict(
+        "bursts",
+        check(
+            &texts,
+            &[
+                name::TILT,
+                name::COMPACTNESS,
+                name::BURST_PEAK,
+                name::VOWEL_F2,
+                name::VOWEL_F3,
+            ],
+        ),
+    );
+}
+
+#[test]
+fn closures_start_without_a_click() {
+    let texts = vcvs(&["a"], &STOPS);
+    verdict("clicks", check(&texts, &[name::CLOSURE, name::CLICK]));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Nasals.
+
+#[test]
+fn nasals_murmur_and_part_by_their_transitions() {
+    let texts = vcvs(&["a"], &NASALS);
+    let mut failures = check(
+        &texts,
+        &[
+            name::MURMUR,
+            name::F2_RELEASE,
+            name::PINCH,
+            name::F2_AT_RELEASE,
+            name::VOWEL_F2,
+        ],
+    );
+    failures.extend(compare(&texts, &[name::PINCH]));
+    verdict("nasals", failures);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rate.
+
+#[test]
+fn utterances_last_as_long_as_at_a_speaking_rate() {
+    let mut failures = vec![];
+    for (text, range) in [("h ə l o", (0.45, 0.75)), ("aka", (0.45, 0.7))] {
+        for fs in RATES {
+            let r = report(text, fs);
+            let audible = r.get(name::AUDIBLE).unwrap();
+            let ok = (range.0..=range.1).contains(&audible);
+            println!(
+                "[{text}] {fs} Hz: audible {audible:.3} s ({} to {} s){}, rendered {:.3} s",
+                range.0,
+                range.1,
+                if ok { " ok" } else { " FAIL" },
+                r.get(name::RENDERED).unwrap()
+            );
+            if !ok {
+                failures.push(format!("[{text}] {fs} Hz audible for {audible:.3} s"));
+            }
+        }
+    }
+    verdict("durations", failures);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The meters themselves, on signals whose answer is known.
+
+#[test]
+fn the_voicing_meter_tells_a_pulse_train_from_noise() {
+    let fs = 16_000.0;
+    let n = 4000;
+    // A 110 Hz glottal-like pulse train through a 700 Hz resonance, and white noise from a
+    // fixed linear congruential generator, both with a slow drift added.
+    let mut pulses = vec![0.0f32; n];
+    let (r, w) = (0.97f64, 2.0 * std::f64::consts::PI * 700.0 / fs);
+    let (mut y1, mut y2) = (0.0, 0.0);
+    for (i, p) in pulses.iter_mut().enumerate() {
+        let x = if i % (fs as usize / 110) == 0 {
+            1.0
+        } else {
+            0.0
+        };
+        let y = x + 2.0 * r * w.cos() * y1 - r * r * y2;
+        y2 = y1;
+        y1 = y;
+        *p = y as f32;
+    }
+    let mut seed = 12_345u32;
+    let noise: Vec<f32> = (0..n)
+        .map(|_| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+        })
+        .collect();
+    let drift = |i: usize| 5.0 * (i as f32 / n as f32);
+    let periodicity = |x: &[f32]| {
+        let with_drift: Vec<f32> = x.iter().enumerate().map(|(i, v)| v + drift(i)).collect();
+        let band = meters::butterworth4(
+            &meters::butterworth4(&with_drift, fs, meters::VOICING_BAND_HZ.1, false),
+            fs,
+            meters::VOICING_BAND_HZ.0,
+            true,
+        );
+        meters::max_periodicity(&band, fs, 2000)
+    };
+    let (p, q) = (periodicity(&pulses), periodicity(&noise));
+    println!("periodicity: pulse train {p:.2}, noise {q:.2}");
+    assert!(p > 0.8, "a pulse train is periodic ({p:.2})");
+    assert!(q < meters::PERIODIC, "white noise is not ({q:.2})");
+}
