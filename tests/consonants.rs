@@ -16,7 +16,7 @@
 //! - Nasals [m n ŋ] in [aCa]: a murmur within 25 dB of the vowel; F2 at the release below the
 //!   vowel's for [m], above for [n] (the labial and alveolar loci of Delattre, Liberman & Cooper
 //!   1955), F2 and F3 pinched together for [ŋ] (to less than 0.6 of their distance in the vowel,
-//!   and closer than [n]'s).
+//!   and no farther apart than [n]'s).
 //! - Rate: "h ə l o" audible for 0.45–0.75 s, [aka] for 0.45–0.7 s.
 //!
 //! `tests/support/meters.rs` defines every measure and how the segments are found in the

@@ -60,13 +60,16 @@
 //!   not). *Compactness*: the fraction of its power over 1–5 kHz that lies within ±500 Hz of its
 //!   highest point there (a flat spectrum gives at most 0.25; the compact template's single
 //!   mid-frequency peak dominates it). The peak's frequency is compared with the F2 and F3
-//!   (the project's LPC) of the following vowel.
+//!   (the project's LPC, the mean over the vowel span) of the following vowel: a velar's
+//!   must lie within 0.9·F2 to 1.1·F3.
 //! - Clicks: the largest sample-to-sample step within 10 ms before to 20 ms after the closure's
 //!   onset, against the largest in the vowel before.
 //! - Formant transitions (Delattre, Liberman & Cooper 1955, "Acoustic loci and transitional
-//!   cues for consonants", JASA 27): F2 and F3 by the project's LPC in a 25 ms window centred
-//!   15 ms after the release of the closure, against the following vowel's (its first LPC frame
-//!   wholly past the release transition).
+//!   cues for consonants", JASA 27): F2 and F3 by the project's LPC (25 ms windows) tracked
+//!   back every 5 ms from the following vowel to a window centred 20 ms after the release of
+//!   the closure, each formant taking the candidate nearest its value in the window after, so
+//!   that a formant the LPC misses near the nasal release does not renumber the others; against
+//!   the following vowel's (the mean of its LPC windows over the vowel span).
 //! - Duration: the span from the first to the last 10 ms frame within [`AUDIBLE_DB`] of the
 //!   utterance's loudest frame.
 
@@ -363,9 +366,9 @@ pub fn vcv(u: &Utterance) -> Result<Vcv, String> {
     })
 }
 
-/// The burst's onset near the trace's opening at `t_open` s: the first sample in the 15 ms
-/// from one control frame (about 4 ms) before it where the first difference reaches half its
-/// largest value over the same stretch.
+/// The burst's onset near the trace's opening at `t_open` s (the end of the last closed control
+/// frame): the first sample from 5 ms before it to 10 ms after where the first difference
+/// reaches half its largest value over that stretch.
 pub fn burst_onset(u: &Utterance, t_open: f64) -> f64 {
     let (a, b) = (u.index(t_open - 0.005), u.index(t_open + 0.01));
     let x = &u.samples;
@@ -1136,7 +1139,8 @@ pub fn erb_hz(f_hz: f64) -> f64 {
 
 /// The criteria that compare utterances among `reports`, for those present: [s] above [ʃ] in
 /// the same vowels (by 1.5 kHz at 44.1 kHz; at 16 kHz, whose band stops short of much of [s]'s
-/// noise, above it), [ŋ]'s F2 and F3 closer at the release than [n]'s, and each fricative's
+/// noise, above it), [ŋ]'s F2 and F3 no farther apart at the release than [n]'s (both re their
+/// vowels), and each fricative's
 /// centroid over the common band 0.5–7.6 kHz at 16 kHz against 44.1 kHz's. For [s] that must
 /// agree within one ERB at 44.1 kHz's value: it stands in at 16 kHz for the 5.5–8 kHz range of
 /// recordings measured to 11 kHz, which a band ending at 8 kHz cannot show; the others are
