@@ -264,33 +264,46 @@ fn utterances_last_as_long_as_at_a_speaking_rate() {
 // ---------------------------------------------------------------------------------------------
 // The meters themselves, on signals whose answer is known.
 
+/// A 110 Hz pulse train through a 700 Hz resonance (the first formant, 20 Hz bandwidth), from
+/// sample `from` on, `n` samples at `fs`.
+fn voice(n: usize, from: usize, fs: f64) -> Vec<f32> {
+    let (r, w) = (
+        (-std::f64::consts::PI * 20.0 / fs).exp(),
+        2.0 * std::f64::consts::PI * 700.0 / fs,
+    );
+    let period = (fs / 110.0) as usize;
+    let (mut y1, mut y2) = (0.0, 0.0);
+    (0..n)
+        .map(|i| {
+            let x = if i >= from && (i - from).is_multiple_of(period) {
+                1.0
+            } else {
+                0.0
+            };
+            let y = x + 2.0 * r * w.cos() * y1 - r * r * y2;
+            y2 = y1;
+            y1 = y;
+            y as f32
+        })
+        .collect()
+}
+
+/// White noise from a fixed linear congruential generator, uniform in ±`amplitude`.
+fn noise(n: usize, amplitude: f32, seed: u32) -> Vec<f32> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            amplitude * (2.0 * ((s >> 8) as f32 / (1u32 << 24) as f32) - 1.0)
+        })
+        .collect()
+}
+
 #[test]
 fn the_voicing_meter_tells_a_pulse_train_from_noise() {
     let fs = 16_000.0;
     let n = 4000;
-    // A 110 Hz glottal-like pulse train through a 700 Hz resonance, and white noise from a
-    // fixed linear congruential generator, both with a slow drift added.
-    let mut pulses = vec![0.0f32; n];
-    let (r, w) = (0.97f64, 2.0 * std::f64::consts::PI * 700.0 / fs);
-    let (mut y1, mut y2) = (0.0, 0.0);
-    for (i, p) in pulses.iter_mut().enumerate() {
-        let x = if i % (fs as usize / 110) == 0 {
-            1.0
-        } else {
-            0.0
-        };
-        let y = x + 2.0 * r * w.cos() * y1 - r * r * y2;
-        y2 = y1;
-        y1 = y;
-        *p = y as f32;
-    }
-    let mut seed = 12_345u32;
-    let noise: Vec<f32> = (0..n)
-        .map(|_| {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5
-        })
-        .collect();
+    // Both with a slow drift added, as a changing mean flow radiates.
     let drift = |i: usize| 5.0 * (i as f32 / n as f32);
     let periodicity = |x: &[f32]| {
         let with_drift: Vec<f32> = x.iter().enumerate().map(|(i, v)| v + drift(i)).collect();
@@ -302,8 +315,80 @@ fn the_voicing_meter_tells_a_pulse_train_from_noise() {
         );
         meters::max_periodicity(&band, fs, 2000)
     };
-    let (p, q) = (periodicity(&pulses), periodicity(&noise));
+    let (p, q) = (
+        periodicity(&voice(n, 0, fs)),
+        periodicity(&noise(n, 0.5, 12_345)),
+    );
     println!("periodicity: pulse train {p:.2}, noise {q:.2}");
     assert!(p > 0.8, "a pulse train is periodic ({p:.2})");
     assert!(q < meters::PERIODIC, "white noise is not ({q:.2})");
+}
+
+#[test]
+fn the_voice_onset_meter_finds_a_known_onset() {
+    // Aspiration-like noise from a release at 50 ms, a voice from 110 ms (a voice onset time of
+    // 60 ms) at 20 dB above it, at both rates.
+    for fs in [16_000.0, 44_100.0] {
+        let n = (0.3 * fs) as usize;
+        let (release, onset) = (0.05, 0.11);
+        let v = voice(n, (onset * fs) as usize, fs);
+        let loud = meters::rms(&v[(0.2 * fs) as usize..]) as f32;
+        let x: Vec<f32> = noise(n, 1.0, 777)
+            .iter()
+            .zip(&v)
+            .enumerate()
+            .map(|(i, (e, s))| {
+                let after = i as f64 >= release * fs;
+                s + if after { 0.1 * loud * 1.7 * e } else { 0.0 }
+            })
+            .collect();
+        let meter = meters::Voicing::of(&x, fs, &[(0.2, 0.28)]);
+        let found = meter.onset(release, 0.2).expect("the voice is periodic");
+        let vot_ms = 1e3 * (found - release);
+        println!("{fs} Hz: voice onset time {vot_ms:.1} ms (made 60 ms)");
+        assert!(
+            (50.0..=70.0).contains(&vot_ms),
+            "{fs} Hz: the meter finds a voice onset time of {vot_ms:.1} ms for one of 60 ms"
+        );
+    }
+}
+
+#[test]
+fn the_burst_meters_tell_a_compact_peak_from_flat_noise() {
+    let fs = 44_100.0;
+    let n = (0.02 * fs) as usize;
+    let flat = noise(n, 1.0, 4242);
+    // The same noise through a 2 kHz resonance of 150 Hz bandwidth: a velar-like compact burst.
+    let (r, w) = (
+        (-std::f64::consts::PI * 150.0 / fs).exp(),
+        2.0 * std::f64::consts::PI * 2000.0 / fs,
+    );
+    let (mut y1, mut y2) = (0.0, 0.0);
+    let peaked: Vec<f32> = flat
+        .iter()
+        .map(|&x| {
+            let y = x as f64 + 2.0 * r * w.cos() * y1 - r * r * y2;
+            y2 = y1;
+            y1 = y;
+            y as f32
+        })
+        .collect();
+    let measure = |x: &[f32]| {
+        let (f, p) = meters::burst_spectrum_of(x, fs);
+        let (c, peak) = meters::compactness(&f, &p, 1000.0, 5000.0);
+        (meters::tilt_db_per_khz(&f, &p, 1500.0, 5000.0), c, peak)
+    };
+    let (flat_tilt, flat_c, _) = measure(&flat);
+    let (_, peaked_c, peak) = measure(&peaked);
+    println!(
+        "white noise: tilt {flat_tilt:.2} dB/kHz, compactness {flat_c:.2}; through a 2 kHz \
+         resonance: compactness {peaked_c:.2}, peak {peak:.0} Hz"
+    );
+    assert!(
+        flat_tilt.abs() < 1.0,
+        "white noise tilts {flat_tilt:.2} dB/kHz"
+    );
+    assert!(flat_c < 0.4, "white noise is compact ({flat_c:.2})");
+    assert!(peaked_c > 0.4, "a resonance is diffuse ({peaked_c:.2})");
+    assert!((peak - 2000.0).abs() < 150.0, "the peak is at {peak:.0} Hz");
 }

@@ -42,9 +42,10 @@
 //!   shorter lag from 0.5 ms, so that noise ringing in a narrow first formant, which
 //!   correlates at each multiple of the formant's period, is not taken for a voice). A window
 //!   is *periodic* when that value is above [`PERIODIC`] = 0.5 and its band-passed level is
-//!   within [`VOICING_FLOOR_DB`] of the vowel's. The onset of voicing it finds can come up to
-//!   about a window early when loud voicing follows weak noise, since the correlation weighs
-//!   the window's samples by their energy.
+//!   within [`VOICING_FLOOR_DB`] of the vowel's. On a 110 Hz pulse train through a 700 Hz
+//!   resonance it gives 1.00, on white noise 0.37; a voice starting 60 ms after a release,
+//!   under noise 20 dB weaker, it finds at 63 ms, at 16 and 44.1 kHz (the meters' own tests in
+//!   `tests/consonants.rs`).
 //! - Voice onset time (Lisker & Abramson 1964, "A cross-language study of voicing in initial
 //!   stops", Word 20): from the burst to the onset of voicing, the start of the run of periodic
 //!   frames (1 ms hops) that continues into the following vowel; negative when voicing carries
@@ -498,7 +499,11 @@ pub fn smooth(f: &[f64], p: &[f64], half_hz: f64) -> Vec<f64> {
 /// The spectrum of a stop's burst (module doc): the first 20 ms from `t_burst` under the falling
 /// half of a Hann window, smoothed over ±150 Hz; `(frequencies Hz, power)`.
 pub fn burst_spectrum(u: &Utterance, t_burst: f64) -> (Vec<f64>, Vec<f64>) {
-    let x = u.span(t_burst, t_burst + 0.02);
+    burst_spectrum_of(u.span(t_burst, t_burst + 0.02), u.fs as f64)
+}
+
+/// The burst spectrum of `x`, the 20 ms from the burst's onset, sampled at `fs` Hz.
+pub fn burst_spectrum_of(x: &[f32], fs: f64) -> (Vec<f64>, Vec<f64>) {
     let m = x.len();
     let tapered: Vec<f32> = x
         .iter()
@@ -509,7 +514,7 @@ pub fn burst_spectrum(u: &Utterance, t_burst: f64) -> (Vec<f64>, Vec<f64>) {
         })
         .collect();
     let n = (4 * m).next_power_of_two();
-    let (f, p) = power_spectrum(&tapered, u.fs as f64, n, false);
+    let (f, p) = power_spectrum(&tapered, fs, n, false);
     let s = smooth(&f, &p, 150.0);
     (f, s)
 }
@@ -624,18 +629,23 @@ pub struct Voicing {
 impl Voicing {
     /// The band-passed signal of `u`, levels re the louder of `s`'s vowels.
     pub fn new(u: &Utterance, s: &Vcv) -> Self {
-        let fs = u.fs as f64;
+        Self::of(&u.samples, u.fs as f64, &s.vowels)
+    }
+
+    /// The band-passed signal of `x`, sampled at `fs` Hz, levels re the louder of its spans
+    /// `vowels` (s).
+    pub fn of(x: &[f32], fs: f64, vowels: &[(f64, f64)]) -> Self {
         let low = butterworth4(
-            &butterworth4(&u.samples, fs, VOICING_BAND_HZ.1, false),
+            &butterworth4(x, fs, VOICING_BAND_HZ.1, false),
             fs,
             VOICING_BAND_HZ.0,
             true,
         );
-        let lv = |(t0, t1): (f64, f64)| {
-            let (a, b) = (u.index(t0), u.index(t1));
-            db(rms(&low[a..b]).max(1e-12), 1.0)
-        };
-        let vowel_db = lv(s.vowels[0]).max(lv(s.vowels[1]));
+        let index = |t: f64| ((t * fs).round().max(0.0) as usize).min(low.len());
+        let vowel_db = vowels
+            .iter()
+            .map(|&(t0, t1)| db(rms(&low[index(t0)..index(t1)]).max(1e-12), 1.0))
+            .fold(f64::NEG_INFINITY, f64::max);
         Voicing { fs, low, vowel_db }
     }
 
