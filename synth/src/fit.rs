@@ -574,7 +574,7 @@ pub fn specs() -> Result<Vec<Spec>> {
     ));
     out.push(tip(
         "sh",
-        [0.1, 0.3],
+        [0.06, 0.15],
         Some([2.5, 4.0]),
         &[],
         &[
@@ -623,7 +623,7 @@ pub fn specs() -> Result<Vec<Spec>> {
         name: "f",
         kind: PostureKind::Consonant(Tier::Lips),
         goal: Goal::Constriction(ConstrictionGoal {
-            area_cm2: [0.1, 0.2],
+            area_cm2: [0.05, 0.12],
             behind_lips_cm: None,
             places: &[Place::Labial],
             context: "a",

@@ -27,10 +27,10 @@
 //! - `k_back`: closure at the velum from a and u within 100 ms, held 150 ms.
 //! - `t`: closure at the alveolar from a within 75 ms, held 150 ms.
 //! - `s`: narrowest 0.05–0.15 cm², 1.5–2.5 cm behind the lip opening, open, from a.
-//! - `sh`: narrowest 0.1–0.3 cm², 2.5–4 cm behind the lip opening, open, from a.
+//! - `sh`: narrowest 0.06–0.15 cm², 2.5–4 cm behind the lip opening, open, from a.
 //! - `l`: narrowest 0.2–0.4 cm², at the alveolar, open, from a.
 //! - `p`: closure at the lips from a within 100 ms, held 150 ms.
-//! - `f`: at the lips, narrowest 0.1–0.2 cm², open, from a.
+//! - `f`: at the lips, narrowest 0.05–0.12 cm², open, from a.
 //!
 //! Each posture's comment says what it achieves on the plant it was fitted on; `MISSED` marks a
 //! goal it does not meet (`tractus fit-postures --check` fails then).
@@ -378,23 +378,25 @@ pub const ARTICULATORY: [Posture; 20] = [
         larynx_height_mm: Some(3.79),
         ..Posture::EMPTY
     },
-    // sh: from a: narrowest 0.145–0.267 cm², 3.52–3.53 cm behind the lips, at the hard palate,
+    // sh: from a: narrowest 0.094–0.137 cm², 3.48–3.49 cm behind the lips, at the hard palate,
     // open; goals met.
     Posture {
         name: "sh",
         kind: PostureKind::Consonant(Tier::TongueTip),
         delta_lambda_mm: [
-            Some(-20.00), // GGP
-            Some(-4.09),  // GGA
-            None,         // HYO
-            None,         // STY
-            None,         // VER
-            Some(-20.00), // SL
-            Some(1.11),   // IL
+            Some(-10.33), // GGP
+            Some(16.77),  // GGA
+            Some(-1.42),  // HYO
+            Some(0.00),   // STY
+            Some(0.00),   // VER
+            Some(0.00),   // SL
+            Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(-3.00),
+        jaw_rotation_deg: Some(-2.41),
+        jaw_translation_mm: Some(9.12),
         lip_aperture_mm: Some(8.12),
         lip_protrusion_mm: Some(3.00),
+        larynx_height_mm: Some(6.44),
         ..Posture::EMPTY
     },
     // l: from a: narrowest 0.264–0.301 cm², 1.27–1.27 cm behind the lips, at the alveolar, open;
@@ -433,7 +435,7 @@ pub const ARTICULATORY: [Posture; 20] = [
         lip_aperture_mm: Some(-9.87),
         ..Posture::EMPTY
     },
-    // f: from a: narrowest 0.149–0.182 cm², 0.74–0.74 cm behind the lips, at the lips, open; goals
+    // f: from a: narrowest 0.082–0.109 cm², 0.74–0.74 cm behind the lips, at the lips, open; goals
     // met.
     Posture {
         name: "f",
@@ -447,7 +449,7 @@ pub const ARTICULATORY: [Posture; 20] = [
             None, // SL
             None, // IL
         ],
-        lip_aperture_mm: Some(1.88),
+        lip_aperture_mm: Some(1.31),
         ..Posture::EMPTY
     },
 ];
