@@ -26,12 +26,15 @@
 //!   each later vowel from one transition before the release of the consonant that precedes
 //!   it, so that the tract is aiming at the next vowel when the consonant lets go (after a
 //!   vowel directly, at the end of its hold).
-//! - `glottis` is `modal` throughout, except `voiceless` for p t k s ʃ f and `h` for \[h\], to
-//!   the end of the consonant's release transition, with [`Timing::glottis_transition_s`]: from
-//!   its approach onset for fricatives and \[h\], from the start of its hold for the voiceless
-//!   stops p t k (the glottis opens as the closure forms: Löfqvist 1980, "Interarticulator
-//!   programming in stop production", J. Phonetics 8:475–490). Voiced obstruents (b d g z v)
-//!   stay `modal`.
+//! - `glottis` is `modal` throughout, except `voiceless` for p t k s ʃ f and `h` for \[h\],
+//!   with [`Timing::glottis_transition_s`]: for the voiceless stops p t k from the start of the
+//!   hold to the end of the release transition (the glottis opens as the closure forms and
+//!   closes over the release, which makes the aspiration: Löfqvist 1980, "Interarticulator
+//!   programming in stop production", J. Phonetics 8:475–490); for the voiceless fricatives
+//!   s ʃ f over their hold (it opens as the constriction forms and is closed again by the
+//!   release: Löfqvist & Yoshioka 1980, "Laryngeal activity in Swedish obstruent clusters",
+//!   JASA 68:792–801); for \[h\] from its approach onset to the end of its release
+//!   transition. Voiced obstruents (b d g z v) stay `modal`.
 //! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ over the same span, with
 //!   [`Timing::velum_transition_s`].
 //! - Lung pressure rises from 0 to [`LUNG_PRESSURE_PA`] over the rest, holds, and falls to 0
@@ -582,14 +585,22 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         let span_end = slot.hold_end_s + tr;
         if glottal != "modal" {
             // A voiceless stop opens the glottis as its closure forms, so the vowel is voiced
-            // up to the closure (Löfqvist 1980: glottal abduction peaks near the release); a
-            // fricative's opening spans its approach, so that its noise starts with it.
-            let start_s = if stop {
-                slot.hold_start_s
-            } else {
-                slot.onset_s
+            // up to the closure (Löfqvist 1980: glottal abduction peaks near the release), and
+            // closes it over its release transition, which makes its aspiration. A voiceless
+            // fricative's opening spans its hold: it opens as the constriction forms and is
+            // closed again by the release, so that voicing gives way to frication and comes back
+            // at the release without a silent gap either side (Löfqvist & Yoshioka 1980: the
+            // abduction peaks near the fricative's middle). Before another consonant it stays
+            // open through its release transition, so that a voiceless cluster opens the
+            // glottis once. [h], no oral gesture, spans its approach.
+            let before_vowel = phonemes.get(i + 1).is_none_or(Phoneme::is_vowel);
+            let (start_s, end_s) = match (stop, glottal) {
+                (true, _) => (slot.hold_start_s, span_end),
+                (false, "voiceless") if before_vowel => (slot.hold_start_s, slot.hold_end_s),
+                (false, "voiceless") => (slot.hold_start_s, span_end),
+                (false, _) => (slot.onset_s, span_end),
             };
-            glottis.push((Aim::Posture(glottal), start_s, span_end));
+            glottis.push((Aim::Posture(glottal), start_s, end_s));
         }
         if nasal {
             velum.push((Aim::Value(NASAL_PORT_CM2), slot.onset_s, span_end));

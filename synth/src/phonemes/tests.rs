@@ -171,18 +171,19 @@ fn front_k_beside_front_vowels_back_k_elsewhere() {
 
 #[test]
 fn voiceless_consonants_open_the_glottis_over_hold_and_transitions() {
-    // A voiceless stop opens the glottis from its hold (as the closure forms), a fricative
-    // from its approach.
+    // A voiceless stop opens the glottis from its hold (as the closure forms) to the end of its
+    // release transition; a fricative before a vowel over its hold only.
     let onset = REST + VOWEL_HOLD;
-    let release_end = onset + 2.0 * TRANSITION + CONSONANT_HOLD;
-    for (text, from) in [("aka", onset + TRANSITION), ("asa", onset)] {
+    let hold_end = onset + TRANSITION + CONSONANT_HOLD;
+    let release_end = hold_end + TRANSITION;
+    for (text, to) in [("aka", release_end), ("asa", hold_end), ("afa", hold_end)] {
         let s = sc(text);
         assert_spans(
             &tier(&s, Tier::Glottis),
             &[
-                ("modal", 0.0, from),
-                ("voiceless", from, release_end),
-                ("modal", release_end, s.duration_s()),
+                ("modal", 0.0, onset + TRANSITION),
+                ("voiceless", onset + TRANSITION, to),
+                ("modal", to, s.duration_s()),
             ],
         );
     }
