@@ -23,7 +23,76 @@
 //! - Larynx: vertical displacement of the hyoid and larynx (mm, positive up), carrying the
 //!   hyoid insertions of the tongue and the laryngeal front wall.
 
+use core::ops::{Index, IndexMut};
+
 use crate::contact::ContactParams;
+
+/// Number of commanded articulator coordinates ([`Articulator::ALL`]).
+pub const ARTICULATORS: usize = 6;
+
+/// One commanded coordinate of the jaw, lips, velum or larynx: the index of a
+/// [`PerArticulator`] value, as [`Muscle`](crate::Muscle) is of a
+/// [`PerMuscle`](crate::muscle::PerMuscle) one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Articulator {
+    /// Jaw rotation about the condyle, degrees, positive opens.
+    JawRotation,
+    /// Condyle translation forward-down along its path, mm.
+    JawTranslation,
+    /// Vertical aperture between the lips, mm (below 0: pressed together).
+    LipAperture,
+    /// Lip protrusion, mm, positive forward.
+    LipProtrusion,
+    /// Velopharyngeal port area, cm² (0 = closed).
+    Velum,
+    /// Larynx (hyoid) height from rest, mm, positive up.
+    Larynx,
+}
+
+/// One value per articulator coordinate, in [`Articulator::ALL`] order.
+pub type PerArticulator<T> = [T; ARTICULATORS];
+
+impl Articulator {
+    /// Every coordinate, in index order.
+    pub const ALL: [Articulator; ARTICULATORS] = [
+        Articulator::JawRotation,
+        Articulator::JawTranslation,
+        Articulator::LipAperture,
+        Articulator::LipProtrusion,
+        Articulator::Velum,
+        Articulator::Larynx,
+    ];
+
+    /// Index into a [`PerArticulator`].
+    #[inline]
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name of its field in [`MotorCommand`](crate::MotorCommand) (with its unit).
+    pub fn name(self) -> &'static str {
+        match self {
+            Articulator::JawRotation => "jaw_rotation_deg",
+            Articulator::JawTranslation => "jaw_translation_mm",
+            Articulator::LipAperture => "lip_aperture_mm",
+            Articulator::LipProtrusion => "lip_protrusion_mm",
+            Articulator::Velum => "velum_cm2",
+            Articulator::Larynx => "larynx_height_mm",
+        }
+    }
+
+    /// Which of the four drives of [`ArticulatorParams::tau_s`] moves it: the jaw's two
+    /// coordinates share one, as do the lips'.
+    #[inline]
+    fn drive(self) -> usize {
+        match self {
+            Articulator::JawRotation | Articulator::JawTranslation => 0,
+            Articulator::LipAperture | Articulator::LipProtrusion => 1,
+            Articulator::Velum => 2,
+            Articulator::Larynx => 3,
+        }
+    }
+}
 
 /// One critically damped second-order coordinate.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -83,6 +152,21 @@ pub struct ArticulatorParams {
     pub lip_contact_mm: f32,
 }
 
+impl ArticulatorParams {
+    /// The command range of `a`: `[low, high]` in its unit.
+    #[inline]
+    pub fn range(&self, a: Articulator) -> [f32; 2] {
+        match a {
+            Articulator::JawRotation => self.jaw_rotation_deg,
+            Articulator::JawTranslation => self.jaw_translation_mm,
+            Articulator::LipAperture => self.lip_aperture_mm,
+            Articulator::LipProtrusion => self.lip_protrusion_mm,
+            Articulator::Velum => self.velum_cm2,
+            Articulator::Larynx => self.larynx_height_mm,
+        }
+    }
+}
+
 impl Default for ArticulatorParams {
     fn default() -> Self {
         ArticulatorParams {
@@ -116,6 +200,35 @@ pub struct Articulators {
     pub larynx: Follower,
     /// Lip-to-lip contact force, N.
     pub lip_force_n: f32,
+}
+
+impl Index<Articulator> for Articulators {
+    type Output = Follower;
+    #[inline]
+    fn index(&self, a: Articulator) -> &Follower {
+        match a {
+            Articulator::JawRotation => &self.jaw_rotation,
+            Articulator::JawTranslation => &self.jaw_translation,
+            Articulator::LipAperture => &self.lip_aperture,
+            Articulator::LipProtrusion => &self.lip_protrusion,
+            Articulator::Velum => &self.velum,
+            Articulator::Larynx => &self.larynx,
+        }
+    }
+}
+
+impl IndexMut<Articulator> for Articulators {
+    #[inline]
+    fn index_mut(&mut self, a: Articulator) -> &mut Follower {
+        match a {
+            Articulator::JawRotation => &mut self.jaw_rotation,
+            Articulator::JawTranslation => &mut self.jaw_translation,
+            Articulator::LipAperture => &mut self.lip_aperture,
+            Articulator::LipProtrusion => &mut self.lip_protrusion,
+            Articulator::Velum => &mut self.velum,
+            Articulator::Larynx => &mut self.larynx,
+        }
+    }
 }
 
 /// A rigid motion of the plane: `x ↦ R (x − pivot) + pivot + shift`.
@@ -184,27 +297,31 @@ impl Articulators {
         }
     }
 
-    /// Advances every articulator by `dt_s` toward `targets` =
-    /// `[jaw_deg, condyle_mm, aperture_mm, protrusion_mm, velum_cm2, larynx_mm]` (already
-    /// clamped to range), with the lip contact penalty `contact`.
+    /// Advances every articulator by `dt_s` toward `targets` (already clamped to range), with
+    /// the lip contact penalty `contact`.
     pub fn step(
         &mut self,
-        targets: &[f32; 6],
+        targets: &PerArticulator<f32>,
         p: &ArticulatorParams,
         contact: &ContactParams,
         dt_s: f32,
     ) {
         let w = p.tau_s.map(|t| 1.0 / t);
-        self.jaw_rotation.step(targets[0], w[0], dt_s, 0.0);
-        self.jaw_translation.step(targets[1], w[0], dt_s, 0.0);
-        self.lip_protrusion.step(targets[3], w[1], dt_s, 0.0);
-        self.velum.step(targets[4], w[2], dt_s, 0.0);
+        for a in Articulator::ALL {
+            if a != Articulator::LipAperture {
+                self[a].step(targets[a.index()], w[a.drive()], dt_s, 0.0);
+            }
+        }
         self.velum.q = self.velum.q.max(0.0);
-        self.larynx.step(targets[5], w[3], dt_s, 0.0);
         // Lips: the drive, then the contact penalty solved implicitly along the aperture.
         let lip = &mut self.lip_aperture;
         let q0 = lip.q;
-        lip.step(targets[2], w[1], dt_s, 0.0);
+        lip.step(
+            targets[Articulator::LipAperture.index()],
+            w[Articulator::LipAperture.drive()],
+            dt_s,
+            0.0,
+        );
         let pen = -lip.q;
         self.lip_force_n = 0.0;
         if pen > 0.0 {
@@ -215,6 +332,13 @@ impl Articulators {
             lip.q = q0 + dt_s * v;
             self.lip_force_n = force;
         }
+    }
+
+    /// Whether every coordinate, and the lips' rate (the one the contact penalty drives), is
+    /// finite.
+    pub fn is_finite(&self) -> bool {
+        Articulator::ALL.iter().all(|&a| self[a].q.is_finite())
+            && self.lip_aperture.qdot.is_finite()
     }
 }
 

@@ -37,24 +37,25 @@
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
 //! value, position and rate per channel.
 
+use crate::articulators::{ARTICULATORS, Articulator};
+use crate::command::MotorCommand;
 use crate::muscle::MUSCLES;
 use crate::phonation::Phonation;
-use crate::plant::MotorCommand;
 use crate::postures::{Library, Posture, PostureKind};
 use crate::score::{Contour, Gesture, Score, Target, Tier};
 
 /// Number of command channels.
-pub const CHANNELS: usize = MUSCLES + 9;
+pub const CHANNELS: usize = MUSCLES + ARTICULATORS + 3;
 
-const JAW_ROT: usize = MUSCLES;
-const JAW_TRANS: usize = MUSCLES + 1;
-const LIP_AP: usize = MUSCLES + 2;
-const LIP_PROT: usize = MUSCLES + 3;
-const LARYNX: usize = MUSCLES + 4;
-const VELUM: usize = MUSCLES + 5;
-const ABDUCTION: usize = MUSCLES + 6;
-const VOICING: usize = MUSCLES + 7;
-const OQ: usize = MUSCLES + 8;
+/// The channel of an articulator coordinate: after the muscles, in [`Articulator::ALL`] order.
+const fn channel(a: Articulator) -> usize {
+    MUSCLES + a as usize
+}
+
+const VELUM: usize = channel(Articulator::Velum);
+const ABDUCTION: usize = MUSCLES + ARTICULATORS;
+const VOICING: usize = ABDUCTION + 1;
+const OQ: usize = ABDUCTION + 2;
 
 /// f0 where a score has no f0 contour, Hz.
 pub const DEFAULT_F0_HZ: f32 = 120.0;
@@ -82,12 +83,9 @@ struct Channel {
 fn posture_channels(p: &Posture) -> [Option<f32>; CHANNELS] {
     let mut c = [None; CHANNELS];
     c[..MUSCLES].copy_from_slice(&p.delta_lambda_mm);
-    c[JAW_ROT] = p.jaw_rotation_deg;
-    c[JAW_TRANS] = p.jaw_translation_mm;
-    c[LIP_AP] = p.lip_aperture_mm;
-    c[LIP_PROT] = p.lip_protrusion_mm;
-    c[LARYNX] = p.larynx_height_mm;
-    c[VELUM] = p.velum_cm2;
+    for a in Articulator::ALL {
+        c[channel(a)] = p.articulator(a);
+    }
     if let Some(g) = p.glottis {
         c[ABDUCTION] = Some(g.abduction_cm2);
         c[VOICING] = Some(g.voicing);
@@ -112,12 +110,9 @@ impl Controller {
     pub fn new(library: Library, rest: &MotorCommand) -> Self {
         let mut r = [0.0; CHANNELS];
         r[..MUSCLES].copy_from_slice(&rest.delta_lambda_mm);
-        r[JAW_ROT] = rest.jaw_rotation_deg;
-        r[JAW_TRANS] = rest.jaw_translation_mm;
-        r[LIP_AP] = rest.lip_aperture_mm;
-        r[LIP_PROT] = rest.lip_protrusion_mm;
-        r[LARYNX] = rest.larynx_height_mm;
-        r[VELUM] = rest.velum_cm2;
+        for a in Articulator::ALL {
+            r[channel(a)] = rest[a];
+        }
         let modal = Phonation::default();
         r[ABDUCTION] = 0.0;
         r[VOICING] = modal.voicing;
@@ -355,18 +350,9 @@ impl Controller {
         t_s: f32,
     ) -> (MotorCommand, Phonation) {
         let v = |k: usize| self.channels[k].value;
-        let mut cmd = MotorCommand {
-            delta_lambda_mm: [0.0; MUSCLES],
-            jaw_rotation_deg: v(JAW_ROT),
-            jaw_translation_mm: v(JAW_TRANS),
-            lip_aperture_mm: v(LIP_AP),
-            lip_protrusion_mm: v(LIP_PROT),
-            velum_cm2: v(VELUM).max(0.0),
-            larynx_height_mm: v(LARYNX),
-        };
-        for (m, c) in cmd.delta_lambda_mm.iter_mut().zip(&self.channels) {
-            *m = c.value;
-        }
+        let mut art = Articulator::ALL.map(|a| v(channel(a)));
+        art[Articulator::Velum.index()] = art[Articulator::Velum.index()].max(0.0);
+        let cmd = MotorCommand::new(core::array::from_fn(v), art);
         let phon = Phonation {
             f0_hz: score.contour_at(Contour::F0, t_s).unwrap_or(DEFAULT_F0_HZ),
             lung_pressure_pa: score

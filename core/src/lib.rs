@@ -28,6 +28,7 @@
 pub mod approx;
 pub mod area;
 pub mod articulators;
+pub mod command;
 pub mod contact;
 pub mod control;
 pub mod geometry;
@@ -40,10 +41,12 @@ pub mod speaker;
 pub mod tongue;
 
 pub use area::{AreaError, AreaFunction, MAX_SECTIONS};
+pub use articulators::{Articulator, PerArticulator};
+pub use command::MotorCommand;
 pub use control::Controller;
 pub use muscle::Muscle;
 pub use phonation::{Phonation, PhonationError};
-pub use plant::{Fault, MotorCommand, Plant, PlantError, PlantParams, PlantState};
+pub use plant::{Fault, Plant, PlantError, PlantParams, PlantState};
 pub use postures::{LIBRARY, Library, Posture, PostureKind};
 pub use score::{
     Breakpoint, Contour, Gesture, PostureId, PostureNames, Score, ScoreError, Target, Tier,

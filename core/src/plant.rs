@@ -55,7 +55,8 @@
 use core::fmt;
 
 use crate::area::AreaFunction;
-use crate::articulators::{ArticulatorParams, Articulators, Rigid};
+use crate::articulators::{Articulator, ArticulatorParams, Articulators, Rigid};
+use crate::command::MotorCommand;
 use crate::contact::{self, ContactParams};
 use crate::geometry::{Geometry, GridError, GridParams, Tract};
 use crate::muscle::{FIBRE_SOLVER_STEPS, LambdaModel, MUSCLES, Muscle, PerMuscle};
@@ -110,42 +111,6 @@ impl Default for PlantParams {
             contact: ContactParams::default(),
             articulators: ArticulatorParams::default(),
             grid: GridParams::default(),
-        }
-    }
-}
-
-/// Motor commands for one control frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MotorCommand {
-    /// λ shift from rest per muscle ([`Muscle::ALL`] order), mm; negative is activation. Clamped
-    /// to ±[`Muscle::lambda_range_mm`].
-    pub delta_lambda_mm: PerMuscle<f32>,
-    /// Jaw rotation, degrees, positive opens. Default 0.
-    pub jaw_rotation_deg: f32,
-    /// Condyle translation forward-down along its path, mm. Default 0.
-    pub jaw_translation_mm: f32,
-    /// Lip aperture, mm (below 0: pressed together). Default: the speaker's rest aperture.
-    pub lip_aperture_mm: f32,
-    /// Lip protrusion, mm. Default 0.
-    pub lip_protrusion_mm: f32,
-    /// Velopharyngeal port, cm². Default 0 (closed).
-    pub velum_cm2: f32,
-    /// Larynx height, mm, positive up. Default 0.
-    pub larynx_height_mm: f32,
-}
-
-impl MotorCommand {
-    /// The rest command of `speaker`: no λ shift, jaw and larynx at rest, lips at their rest
-    /// aperture, velum closed.
-    pub fn rest(speaker: &Speaker) -> Self {
-        MotorCommand {
-            delta_lambda_mm: [0.0; MUSCLES],
-            jaw_rotation_deg: 0.0,
-            jaw_translation_mm: 0.0,
-            lip_aperture_mm: speaker.rest_lip_aperture_mm(),
-            lip_protrusion_mm: 0.0,
-            velum_cm2: 0.0,
-            larynx_height_mm: 0.0,
         }
     }
 }
@@ -347,16 +312,13 @@ impl Plant {
         check("contact n", c.n, 0.0, 2.0)?;
         check("contact friction", c.friction + 1.0, 0.0, 11.0)?;
         let a = &params.articulators;
-        for (name, r) in [
-            ("jaw_rotation_deg", a.jaw_rotation_deg),
-            ("jaw_translation_mm", a.jaw_translation_mm),
-            ("lip_aperture_mm", a.lip_aperture_mm),
-            ("lip_protrusion_mm", a.lip_protrusion_mm),
-            ("velum_cm2", a.velum_cm2),
-            ("larynx_height_mm", a.larynx_height_mm),
-        ] {
+        for art in Articulator::ALL {
+            let r = a.range(art);
             if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
-                return Err(PlantError::Param { name, value: r[0] });
+                return Err(PlantError::Param {
+                    name: art.name(),
+                    value: r[0],
+                });
             }
         }
         for tau in a.tau_s {
@@ -624,17 +586,8 @@ impl Plant {
     }
 
     fn step_articulators(&mut self, dt: f32) {
-        let cmd = &self.state.cmd;
-        let targets = [
-            cmd.jaw_rotation_deg,
-            cmd.jaw_translation_mm,
-            cmd.lip_aperture_mm,
-            cmd.lip_protrusion_mm,
-            cmd.velum_cm2,
-            cmd.larynx_height_mm,
-        ];
         self.state.art.step(
-            &targets,
+            &self.state.cmd.articulators(),
             &self.params.articulators,
             &self.params.contact,
             dt,
@@ -655,40 +608,13 @@ impl Plant {
                 &mut bad,
             );
         }
-        let out = MotorCommand {
+        let mut out = MotorCommand {
             delta_lambda_mm: dl,
-            jaw_rotation_deg: clamp_or(
-                c.jaw_rotation_deg,
-                a.jaw_rotation_deg,
-                prev.jaw_rotation_deg,
-                &mut bad,
-            ),
-            jaw_translation_mm: clamp_or(
-                c.jaw_translation_mm,
-                a.jaw_translation_mm,
-                prev.jaw_translation_mm,
-                &mut bad,
-            ),
-            lip_aperture_mm: clamp_or(
-                c.lip_aperture_mm,
-                a.lip_aperture_mm,
-                prev.lip_aperture_mm,
-                &mut bad,
-            ),
-            lip_protrusion_mm: clamp_or(
-                c.lip_protrusion_mm,
-                a.lip_protrusion_mm,
-                prev.lip_protrusion_mm,
-                &mut bad,
-            ),
-            velum_cm2: clamp_or(c.velum_cm2, a.velum_cm2, prev.velum_cm2, &mut bad),
-            larynx_height_mm: clamp_or(
-                c.larynx_height_mm,
-                a.larynx_height_mm,
-                prev.larynx_height_mm,
-                &mut bad,
-            ),
+            ..prev
         };
+        for art in Articulator::ALL {
+            out[art] = clamp_or(c[art], a.range(art), prev[art], &mut bad);
+        }
         if bad && self.fault.is_none() {
             self.fault = Some(Fault::NonFiniteCommand);
         }
@@ -697,22 +623,11 @@ impl Plant {
 
     fn state_is_finite(&self) -> bool {
         let s = &self.state;
-        let a = &s.art;
         s.x.iter()
             .chain(s.v.iter())
             .flatten()
             .all(|v| v.is_finite())
-            && [
-                a.jaw_rotation.q,
-                a.jaw_translation.q,
-                a.lip_aperture.q,
-                a.lip_protrusion.q,
-                a.velum.q,
-                a.larynx.q,
-                a.lip_aperture.qdot,
-            ]
-            .iter()
-            .all(|v| v.is_finite())
+            && s.art.is_finite()
             && s.fibre_force_n.iter().all(|v| v.is_finite())
     }
 

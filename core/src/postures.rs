@@ -21,6 +21,7 @@
 //! `tractus fit-postures`, whose output is the table in `postures/table.rs`; the glottal
 //! settings are set from the literature (see [`GLOTTAL`]).
 
+use crate::articulators::Articulator;
 use crate::muscle::{MUSCLES, PerMuscle};
 use crate::score::{PostureId, PostureNames, Tier};
 
@@ -93,6 +94,31 @@ impl Posture {
             PostureKind::Consonant(t) => t == tier,
             PostureKind::Glottal => tier == Tier::Glottis,
         }
+    }
+
+    /// The value it sets for articulator coordinate `a`, if any.
+    pub fn articulator(&self, a: Articulator) -> Option<f32> {
+        match a {
+            Articulator::JawRotation => self.jaw_rotation_deg,
+            Articulator::JawTranslation => self.jaw_translation_mm,
+            Articulator::LipAperture => self.lip_aperture_mm,
+            Articulator::LipProtrusion => self.lip_protrusion_mm,
+            Articulator::Velum => self.velum_cm2,
+            Articulator::Larynx => self.larynx_height_mm,
+        }
+    }
+
+    /// Sets articulator coordinate `a` to `value` (`None` leaves it to the tier underneath).
+    pub fn set_articulator(&mut self, a: Articulator, value: Option<f32>) {
+        let field = match a {
+            Articulator::JawRotation => &mut self.jaw_rotation_deg,
+            Articulator::JawTranslation => &mut self.jaw_translation_mm,
+            Articulator::LipAperture => &mut self.lip_aperture_mm,
+            Articulator::LipProtrusion => &mut self.lip_protrusion_mm,
+            Articulator::Velum => &mut self.velum_cm2,
+            Articulator::Larynx => &mut self.larynx_height_mm,
+        };
+        *field = value;
     }
 
     /// The λ shifts with unset muscles at `fallback`.

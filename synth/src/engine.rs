@@ -15,7 +15,7 @@ use tractus_acoustics::{SourceMode, Synthesizer, VoiceParams};
 use tractus_core::muscle::Muscle;
 use tractus_core::plant::PlantParams;
 use tractus_core::postures::{LIBRARY, Library};
-use tractus_core::{MAX_SECTIONS, Plant, Score, Speaker};
+use tractus_core::{Articulator, MAX_SECTIONS, Plant, Score, Speaker};
 
 /// Longest utterance the engine renders, s.
 pub const MAX_DURATION_S: f32 = 600.0;
@@ -164,13 +164,10 @@ pub fn trace_columns(sections: usize) -> Vec<String> {
     for m in Muscle::ALL {
         c.push(format!("force_{}_n", m.name()));
     }
+    for a in Articulator::ALL {
+        c.push(articulator_column(a).into());
+    }
     for name in [
-        "jaw_deg",
-        "jaw_translation_mm",
-        "lip_aperture_mm",
-        "lip_protrusion_mm",
-        "velum_cm2",
-        "larynx_mm",
         "contact_force_n",
         "penetration_mm",
         "tract_length_cm",
@@ -199,6 +196,15 @@ pub fn trace_columns(sections: usize) -> Vec<String> {
         c.push(name.into());
     }
     c
+}
+
+/// The trace column of articulator coordinate `a` (see [`trace_columns`]).
+fn articulator_column(a: Articulator) -> &'static str {
+    match a {
+        Articulator::JawRotation => "jaw_deg",
+        Articulator::Larynx => "larynx_mm",
+        _ => a.name(),
+    }
 }
 
 /// Means of the acoustic probes over one frame.
@@ -245,13 +251,8 @@ fn trace_row(synth: &Synthesizer, means: &FrameMeans, sections: usize) -> Vec<f3
     r.extend_from_slice(&plant.muscle_force_n());
     let a = plant.articulators();
     let af = plant.area_function();
+    r.extend(Articulator::ALL.map(|art| a[art].q));
     r.extend_from_slice(&[
-        a.jaw_rotation.q,
-        a.jaw_translation.q,
-        a.lip_aperture.q,
-        a.lip_protrusion.q,
-        a.velum.q,
-        a.larynx.q,
         plant.contact_force_n(),
         plant.max_penetration_mm(),
         af.total_length_cm(),

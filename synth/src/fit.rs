@@ -76,7 +76,7 @@ use tractus_acoustics::transfer::{Config, Search, TransferFunction};
 use tractus_core::area::{AreaFunction, MAX_SECTIONS};
 use tractus_core::articulators::ArticulatorParams;
 use tractus_core::postures::{LIBRARY, Posture, PostureKind};
-use tractus_core::{MotorCommand, Muscle, Plant, Speaker, Tier};
+use tractus_core::{Articulator, MotorCommand, Muscle, Plant, Speaker, Tier};
 
 use cmaes::{Outcome, Settings, minimize};
 
@@ -139,34 +139,41 @@ impl Place {
 pub enum Channel {
     /// λ shift of a muscle, mm.
     Lambda(Muscle),
-    /// Jaw rotation, degrees.
-    Jaw,
-    /// Forward translation of the condyle, mm.
-    JawTranslation,
-    /// Lip aperture, mm.
-    LipAperture,
-    /// Lip protrusion, mm.
-    LipProtrusion,
-    /// Larynx height, mm.
-    Larynx,
+    /// An articulator coordinate, in its unit.
+    Articulator(Articulator),
 }
 
 impl Channel {
+    /// Jaw rotation, degrees.
+    pub const JAW: Channel = Channel::Articulator(Articulator::JawRotation);
+    /// Forward translation of the condyle, mm.
+    pub const JAW_TRANSLATION: Channel = Channel::Articulator(Articulator::JawTranslation);
+    /// Lip aperture, mm.
+    pub const LIP_APERTURE: Channel = Channel::Articulator(Articulator::LipAperture);
+    /// Lip protrusion, mm.
+    pub const LIP_PROTRUSION: Channel = Channel::Articulator(Articulator::LipProtrusion);
+    /// Larynx height, mm.
+    pub const LARYNX: Channel = Channel::Articulator(Articulator::Larynx);
+
     /// Short name for reports.
     pub fn name(self) -> &'static str {
         match self {
             Channel::Lambda(m) => m.name(),
-            Channel::Jaw => "jaw",
-            Channel::JawTranslation => "jaw translation",
-            Channel::LipAperture => "lip aperture",
-            Channel::LipProtrusion => "lip protrusion",
-            Channel::Larynx => "larynx",
+            Channel::Articulator(a) => match a {
+                Articulator::JawRotation => "jaw",
+                Articulator::JawTranslation => "jaw translation",
+                Articulator::LipAperture => "lip aperture",
+                Articulator::LipProtrusion => "lip protrusion",
+                Articulator::Velum => "velum",
+                Articulator::Larynx => "larynx",
+            },
         }
     }
 
     fn unit(self) -> &'static str {
         match self {
-            Channel::Jaw => "°",
+            Channel::Articulator(Articulator::JawRotation) => "°",
+            Channel::Articulator(Articulator::Velum) => " cm²",
             _ => " mm",
         }
     }
@@ -175,45 +182,30 @@ impl Channel {
     pub fn get(self, p: &Posture) -> Option<f32> {
         match self {
             Channel::Lambda(m) => p.delta_lambda_mm[m.index()],
-            Channel::Jaw => p.jaw_rotation_deg,
-            Channel::JawTranslation => p.jaw_translation_mm,
-            Channel::LipAperture => p.lip_aperture_mm,
-            Channel::LipProtrusion => p.lip_protrusion_mm,
-            Channel::Larynx => p.larynx_height_mm,
+            Channel::Articulator(a) => p.articulator(a),
         }
     }
 
     fn set(self, p: &mut Posture, v: f32) {
         match self {
             Channel::Lambda(m) => p.delta_lambda_mm[m.index()] = Some(v),
-            Channel::Jaw => p.jaw_rotation_deg = Some(v),
-            Channel::JawTranslation => p.jaw_translation_mm = Some(v),
-            Channel::LipAperture => p.lip_aperture_mm = Some(v),
-            Channel::LipProtrusion => p.lip_protrusion_mm = Some(v),
-            Channel::Larynx => p.larynx_height_mm = Some(v),
+            Channel::Articulator(a) => p.set_articulator(a, Some(v)),
         }
     }
 
     /// Effort per unit of |value − rest| (see the module doc).
     fn effort_weight(self) -> f64 {
         match self {
-            Channel::Lambda(_)
-            | Channel::JawTranslation
-            | Channel::LipProtrusion
-            | Channel::Larynx => 3e-3,
-            Channel::Jaw => 5e-3,
-            Channel::LipAperture => 1.5e-3,
+            Channel::Articulator(Articulator::JawRotation) => 5e-3,
+            Channel::Articulator(Articulator::LipAperture) => 1.5e-3,
+            Channel::Lambda(_) | Channel::Articulator(_) => 3e-3,
         }
     }
 
     fn rest(self, rest: &MotorCommand) -> f32 {
         match self {
             Channel::Lambda(m) => rest.delta_lambda_mm[m.index()],
-            Channel::Jaw => rest.jaw_rotation_deg,
-            Channel::JawTranslation => rest.jaw_translation_mm,
-            Channel::LipAperture => rest.lip_aperture_mm,
-            Channel::LipProtrusion => rest.lip_protrusion_mm,
-            Channel::Larynx => rest.larynx_height_mm,
+            Channel::Articulator(a) => rest[a],
         }
     }
 }
@@ -319,11 +311,7 @@ fn whole(channel: Channel) -> Free {
     let r = ArticulatorParams::default();
     let [lo, hi] = match channel {
         Channel::Lambda(m) => return lam(m),
-        Channel::Jaw => r.jaw_rotation_deg,
-        Channel::JawTranslation => r.jaw_translation_mm,
-        Channel::LipAperture => r.lip_aperture_mm,
-        Channel::LipProtrusion => r.lip_protrusion_mm,
-        Channel::Larynx => r.larynx_height_mm,
+        Channel::Articulator(a) => r.range(a),
     };
     free(channel, lo, hi)
 }
@@ -386,14 +374,14 @@ pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
 fn vowel_channels() -> Vec<Free> {
     let r = ArticulatorParams::default();
     let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
-    v.push(whole(Channel::Jaw));
+    v.push(whole(Channel::JAW));
     v.push(free(
-        Channel::LipAperture,
+        Channel::LIP_APERTURE,
         2.0,
         25.0_f32.min(r.lip_aperture_mm[1]),
     ));
-    v.push(whole(Channel::LipProtrusion));
-    v.push(whole(Channel::Larynx));
+    v.push(whole(Channel::LIP_PROTRUSION));
+    v.push(whole(Channel::LARYNX));
     v
 }
 
@@ -408,12 +396,12 @@ fn tip_channels(extra: &[Free]) -> Vec<Vec<Free>> {
     let mut b = vec![lam(Muscle::Ggp)];
     b.extend_from_slice(&a);
     let mut c = b.clone();
-    c.push(whole(Channel::Jaw));
+    c.push(whole(Channel::JAW));
     let mut d: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
     d.extend_from_slice(extra);
-    d.push(whole(Channel::Jaw));
-    d.push(whole(Channel::JawTranslation));
-    d.push(whole(Channel::Larynx));
+    d.push(whole(Channel::JAW));
+    d.push(whole(Channel::JAW_TRANSLATION));
+    d.push(whole(Channel::LARYNX));
     vec![a, b, c, d]
 }
 
@@ -431,8 +419,8 @@ fn dorsal_channels() -> Vec<Vec<Free>> {
         });
     }
     let mut b = a.clone();
-    b.push(whole(Channel::Jaw));
-    b.push(whole(Channel::Larynx));
+    b.push(whole(Channel::JAW));
+    b.push(whole(Channel::LARYNX));
     vec![a, b]
 }
 
@@ -443,9 +431,9 @@ fn hint(lambda: &[(Muscle, f32)], jaw: [f32; 2], larynx: f32) -> Vec<(Channel, f
         .iter()
         .map(|&(m, v)| (Channel::Lambda(m), v))
         .collect();
-    h.push((Channel::Jaw, jaw[0]));
-    h.push((Channel::JawTranslation, jaw[1]));
-    h.push((Channel::Larynx, larynx));
+    h.push((Channel::JAW, jaw[0]));
+    h.push((Channel::JAW_TRANSLATION, jaw[1]));
+    h.push((Channel::LARYNX, larynx));
     h
 }
 
@@ -578,8 +566,8 @@ pub fn specs() -> Result<Vec<Spec>> {
         Some([2.5, 4.0]),
         &[],
         &[
-            free(Channel::LipProtrusion, 3.0, 8.0),
-            free(Channel::LipAperture, 4.0, 10.0),
+            free(Channel::LIP_PROTRUSION, 3.0, 8.0),
+            free(Channel::LIP_APERTURE, 4.0, 10.0),
         ],
         hint(
             &[
@@ -616,7 +604,7 @@ pub fn specs() -> Result<Vec<Spec>> {
             max_time_s: 0.1,
             preferred_time_s: 0.075,
         }),
-        channel_sets: vec![vec![free(Channel::LipAperture, -10.0, 0.0)]],
+        channel_sets: vec![vec![free(Channel::LIP_APERTURE, -10.0, 0.0)]],
         hint: Vec::new(),
     });
     out.push(Spec {
@@ -629,7 +617,7 @@ pub fn specs() -> Result<Vec<Spec>> {
             context: "a",
             at_lips: true,
         }),
-        channel_sets: vec![vec![free(Channel::LipAperture, 0.0, 8.0)]],
+        channel_sets: vec![vec![free(Channel::LIP_APERTURE, 0.0, 8.0)]],
         hint: Vec::new(),
     });
     Ok(out)
@@ -830,17 +818,11 @@ pub fn command(base: &MotorCommand, p: &Posture) -> MotorCommand {
             *o = *v;
         }
     }
-    let set = |o: &mut f32, v: Option<f32>| {
-        if let Some(v) = v {
-            *o = v;
+    for a in Articulator::ALL {
+        if let Some(v) = p.articulator(a) {
+            c[a] = v;
         }
-    };
-    set(&mut c.jaw_rotation_deg, p.jaw_rotation_deg);
-    set(&mut c.jaw_translation_mm, p.jaw_translation_mm);
-    set(&mut c.lip_aperture_mm, p.lip_aperture_mm);
-    set(&mut c.lip_protrusion_mm, p.lip_protrusion_mm);
-    set(&mut c.larynx_height_mm, p.larynx_height_mm);
-    set(&mut c.velum_cm2, p.velum_cm2);
+    }
     c
 }
 
@@ -860,12 +842,9 @@ pub fn ramp(from: &MotorCommand, to: &MotorCommand, frac: f32) -> MotorCommand {
     {
         *o = l(*a, *b);
     }
-    c.jaw_rotation_deg = l(from.jaw_rotation_deg, to.jaw_rotation_deg);
-    c.jaw_translation_mm = l(from.jaw_translation_mm, to.jaw_translation_mm);
-    c.lip_aperture_mm = l(from.lip_aperture_mm, to.lip_aperture_mm);
-    c.lip_protrusion_mm = l(from.lip_protrusion_mm, to.lip_protrusion_mm);
-    c.larynx_height_mm = l(from.larynx_height_mm, to.larynx_height_mm);
-    c.velum_cm2 = l(from.velum_cm2, to.velum_cm2);
+    for a in Articulator::ALL {
+        c[a] = l(from[a], to[a]);
+    }
     c
 }
 
@@ -1505,13 +1484,14 @@ pub fn effort(p: &Posture, rest: &MotorCommand) -> f64 {
 }
 
 fn all_channels() -> impl Iterator<Item = Channel> {
-    Muscle::ALL.into_iter().map(Channel::Lambda).chain([
-        Channel::Jaw,
-        Channel::JawTranslation,
-        Channel::LipAperture,
-        Channel::LipProtrusion,
-        Channel::Larynx,
-    ])
+    // The velum is the velum tier's: no articulatory posture sets it.
+    let fitted = Articulator::ALL
+        .into_iter()
+        .filter(|&a| a != Articulator::Velum);
+    Muscle::ALL
+        .into_iter()
+        .map(Channel::Lambda)
+        .chain(fitted.map(Channel::Articulator))
 }
 
 /// A context vowel, settled.
