@@ -82,7 +82,7 @@ fn main() {
             "closed": &t.closed[..t.lines],
             "outer_mm": &t.outer_mm[..t.lines],
             "outline_mm": p.outline_mm().to_vec(),
-            "contact_wall": st.contact_wall.to_vec(),
+            "contact_wall": st.contact.wall.to_vec(),
             "contact_force_n": p.contact_force_n(),
             "max_penetration_mm": pen,
             "max_speed_mm_s": speed,

@@ -44,7 +44,7 @@ fn ggp_and_sty_past_the_palate_close_the_tract_with_little_penetration() {
     // of whose ends is in contact, so it ends within that segment's length of a touching node.
     let outline = plant.outline_mm();
     let touching: Vec<[f32; 2]> = (0..OUTLINE.len())
-        .filter(|&i| plant.state().contact_wall[i])
+        .filter(|&i| plant.state().contact.wall[i])
         .map(|i| outline[i])
         .collect();
     let seg = |i: usize, j: usize| {
@@ -52,7 +52,7 @@ fn ggp_and_sty_past_the_palate_close_the_tract_with_little_penetration() {
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
     };
     let longest = (0..OUTLINE.len() - 1)
-        .filter(|&i| plant.state().contact_wall[i] || plant.state().contact_wall[i + 1])
+        .filter(|&i| plant.state().contact.wall[i] || plant.state().contact.wall[i + 1])
         .map(|i| seg(i, i + 1))
         .fold(0.0f32, f32::max);
     for &k in &closed {

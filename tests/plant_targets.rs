@@ -78,12 +78,12 @@ fn closed_where_it_touches(plant: &Plant) {
     let st = plant.state();
     let dist = |a: [f32; 2], b: [f32; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     let touching: Vec<[f32; 2]> = (0..OUTLINE.len())
-        .filter(|&i| st.contact_wall[i])
+        .filter(|&i| st.contact.wall[i])
         .map(|i| outline[i])
         .collect();
     assert!(!touching.is_empty(), "no contact");
     let longest = (0..OUTLINE.len() - 1)
-        .filter(|&i| st.contact_wall[i] || st.contact_wall[i + 1])
+        .filter(|&i| st.contact.wall[i] || st.contact.wall[i + 1])
         .map(|i| dist(outline[i], outline[i + 1]))
         .fold(0.0f32, f32::max);
     let t = plant.tract();
@@ -210,11 +210,11 @@ fn the_tongue_tip_closes_the_tract_at_the_alveolar_ridge() {
     }
     let st = plant.state();
     assert!(
-        (0..COLS + 1).any(|i| st.contact_wall[i]),
+        (0..COLS + 1).any(|i| st.contact.wall[i]),
         "the tip does not touch"
     );
     assert!(
-        (COLS + 3..OUTLINE.len()).all(|i| !st.contact_wall[i]),
+        (COLS + 3..OUTLINE.len()).all(|i| !st.contact.wall[i]),
         "the dorsum touches too"
     );
     closed_where_it_touches(&plant);

@@ -26,6 +26,7 @@
 use core::ops::{Index, IndexMut};
 
 use crate::contact::ContactParams;
+use crate::plant::{PlantError, check};
 
 /// Number of commanded articulator coordinates ([`Articulator::ALL`]).
 pub const ARTICULATORS: usize = 6;
@@ -164,6 +165,33 @@ impl ArticulatorParams {
             Articulator::Velum => self.velum_cm2,
             Articulator::Larynx => self.larynx_height_mm,
         }
+    }
+}
+
+impl ArticulatorParams {
+    /// Checks every range and constant.
+    pub fn validate(&self) -> Result<(), PlantError> {
+        for art in Articulator::ALL {
+            let r = self.range(art);
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                return Err(PlantError::Param {
+                    name: art.name(),
+                    value: r[0],
+                });
+            }
+        }
+        for tau in self.tau_s {
+            check("articulator tau_s", tau, 1e-4, 10.0)?;
+        }
+        check("lip_mass_kg", self.lip_mass_kg, 0.0, 1.0)?;
+        check("lip_contact_mm", self.lip_contact_mm, 0.0, 100.0)?;
+        if self.velum_cm2[0] < 0.0 {
+            return Err(PlantError::Param {
+                name: "velum_cm2",
+                value: self.velum_cm2[0],
+            });
+        }
+        Ok(())
     }
 }
 

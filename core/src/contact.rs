@@ -21,6 +21,10 @@
 //! small step, and caps the penetration a single step may leave at 0.5 mm; see
 //! [`crate::plant`].
 
+use crate::articulators::Rigid;
+use crate::speaker::{MAX_CONTOUR, NODES, OUTLINE, Speaker};
+use crate::tongue::{ImplicitStep, is_held};
+
 /// Parameters of the Marhefka–Orin penalty and of the optional friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactParams {
@@ -72,6 +76,7 @@ impl ContactParams {
     ///
     /// which is unconditionally stable for the stiff penalty. Returns `(v, force_n)`; the force
     /// never pulls, so `v ≥ v_pred`.
+    #[inline]
     pub fn resolve(
         &self,
         mass: f32,
@@ -238,6 +243,318 @@ pub fn nearest_segment(wall: &[[f32; 2]], p: [f32; 2]) -> usize {
         }
     }
     best.1
+}
+
+/// Number of nodes in the tongue outline ([`OUTLINE`]).
+pub const OUTLINE_LEN: usize = OUTLINE.len();
+
+/// Deepest a node may end a step inside a wall, mm: deeper, the step's end puts it back.
+const MAX_PENETRATION_MM: f32 = 0.5;
+
+/// Distance from a wall within which the incompressibility projection is kept from pushing a
+/// node into it, mm: larger than any single projection step.
+const CONTACT_BAND_MM: f32 = 2.0;
+
+/// The walls the tongue meets, fixed at construction, each with the air on its left.
+///
+/// The lower incisor: the whole tooth reversed (lingual face up to the edge, then the labial
+/// face down), so the tongue meets its edge from any side, and closed across its root into a
+/// solid: a tongue node below the root is outside it, and the tooth moving with the jaw meets it
+/// continuously rather than swallowing it from an open end. The outer wall: the upper incisor's
+/// labial face down to the edge, then the outer wall proper (lingual face, palate, velum,
+/// pharynx, arytenoids).
+#[derive(Clone, Debug)]
+pub struct Walls {
+    /// The lower incisor at the rest jaw, reversed and closed across its root.
+    incisor: [[f32; 2]; MAX_CONTOUR + 1],
+    incisor_len: usize,
+    /// The upper incisor's labial face, then [`Speaker::outer_wall`].
+    outer: [[f32; 2]; 2 * MAX_CONTOUR],
+    outer_len: usize,
+}
+
+impl Walls {
+    /// The walls of `speaker` (valid).
+    pub fn new(speaker: &Speaker) -> Walls {
+        let li = speaker.lower_incisor.points();
+        let mut incisor = [[0.0; 2]; MAX_CONTOUR + 1];
+        for (i, p) in li.iter().rev().enumerate() {
+            incisor[i] = *p;
+        }
+        incisor[li.len()] = incisor[0];
+        let labial = speaker.upper_incisor_labial.points();
+        let mut outer = [[0.0; 2]; 2 * MAX_CONTOUR];
+        let mut outer_len = 0;
+        for p in labial[..labial.len() - 1]
+            .iter()
+            .chain(speaker.outer_wall.points())
+        {
+            outer[outer_len] = *p;
+            outer_len += 1;
+        }
+        Walls {
+            incisor,
+            incisor_len: li.len() + 1,
+            outer,
+            outer_len,
+        }
+    }
+
+    /// The outer wall, mm.
+    pub fn outer(&self) -> &[[f32; 2]] {
+        &self.outer[..self.outer_len]
+    }
+
+    /// The lower incisor at the rest jaw, mm.
+    pub fn incisor(&self) -> &[[f32; 2]] {
+        &self.incisor[..self.incisor_len]
+    }
+}
+
+/// The tongue's contact with the walls: what the step found, and what its broad phase keeps
+/// from step to step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TongueContact {
+    /// Contact force on each outline node, N.
+    pub force_n: [f32; OUTLINE_LEN],
+    /// Whether each outline node touches the outer wall (palate, velum, pharynx, upper incisor).
+    pub wall: [bool; OUTLINE_LEN],
+    /// Whether each outline node touches the lower incisor.
+    pub incisor: [bool; OUTLINE_LEN],
+    /// Deepest penetration in the last mechanics steps of a plant step, mm.
+    pub max_penetration_mm: f32,
+    /// Lower bound of each outline node's distance beyond the contact band to the outer wall
+    /// and to the lower incisor, mm, as of its last query (≤ 0: query it this step).
+    slack_mm: [[f32; 2]; OUTLINE_LEN],
+    /// Where each outline node's contact was last judged (its predicted position), mm.
+    judged_mm: [[f32; 2]; OUTLINE_LEN],
+    /// The jaw's motion at the last mechanics step: how far the incisor has moved since.
+    last_jaw: Rigid,
+    /// Search hints: nearest outer-wall and lower-incisor segment per outline node.
+    hints: [[u8; 2]; OUTLINE_LEN],
+}
+
+impl TongueContact {
+    /// No contact, for the tongue nodes `x` against `walls` with the jaw at `jaw`: every node
+    /// is queried on the first step.
+    pub fn new(walls: &Walls, x: &[[f32; 2]; NODES], jaw: Rigid) -> TongueContact {
+        let mut hints = [[0u8; 2]; OUTLINE_LEN];
+        for (i, &n) in OUTLINE.iter().enumerate() {
+            hints[i] = [
+                nearest_segment(walls.outer(), x[n]) as u8,
+                nearest_segment(walls.incisor(), x[n]) as u8,
+            ];
+        }
+        TongueContact {
+            force_n: [0.0; OUTLINE_LEN],
+            wall: [false; OUTLINE_LEN],
+            incisor: [false; OUTLINE_LEN],
+            max_penetration_mm: 0.0,
+            slack_mm: [[0.0; 2]; OUTLINE_LEN],
+            judged_mm: OUTLINE.map(|n| x[n]),
+            last_jaw: jaw,
+            hints,
+        }
+    }
+}
+
+/// What the contact stage hands the rest of the step (rewritten every step).
+#[derive(Clone, Copy, Debug)]
+pub struct ContactStep {
+    /// For each node near a wall, that wall's normal (zero elsewhere).
+    pub wall_normal: [[f32; 2]; NODES],
+    /// How far each node may move along `wall_normal` before it enters the wall, mm
+    /// (`f32::MAX` away from walls).
+    pub gap_mm: [f32; NODES],
+    /// Each outline node's predicted position, where its contact was judged, mm.
+    predicted_mm: [[f32; 2]; OUTLINE_LEN],
+    /// The lower incisor moved with the jaw, mm.
+    incisor_mm: [[f32; 2]; MAX_CONTOUR + 1],
+}
+
+impl ContactStep {
+    /// Nothing found yet.
+    pub const EMPTY: ContactStep = ContactStep {
+        wall_normal: [[0.0; 2]; NODES],
+        gap_mm: [f32::MAX; NODES],
+        predicted_mm: [[0.0; 2]; OUTLINE_LEN],
+        incisor_mm: [[0.0; 2]; MAX_CONTOUR + 1],
+    };
+}
+
+impl Walls {
+    /// Stage 5 of the plant's step: contact of the tongue outline with the outer wall and the
+    /// lower incisor (moved by `jaw`), node by node along the wall normal at the node's
+    /// predicted position `x + dt v`, by the linearised backward-Euler Marhefka–Orin penalty
+    /// `params` ([`ContactParams::resolve`], with the velocity update's diagonal in `step`)
+    /// and the optional friction; the velocities `v` (mm/s) take the contact impulses.
+    ///
+    /// A broad phase skips nodes that cannot have reached a wall since a full search last
+    /// found them far from it (by how far the node's judged position and the incisor have moved
+    /// since, not by the node's velocity, which misses what the incompressibility projection
+    /// and the jaw's held nodes do to it).
+    #[allow(clippy::too_many_arguments)]
+    pub fn resolve(
+        &self,
+        params: &ContactParams,
+        jaw: &Rigid,
+        step: &ImplicitStep,
+        x: &[[f32; 2]; NODES],
+        v: &mut [[f32; 2]; NODES],
+        st: &mut TongueContact,
+        out: &mut ContactStep,
+    ) {
+        let dt = step.dt_s;
+        let dia = &step.diagonal;
+        let cp = params;
+        let wall = self.outer();
+        out.wall_normal = [[0.0; 2]; NODES];
+        out.gap_mm = [f32::MAX; NODES];
+        let inc = &mut out.incisor_mm;
+        // How far the incisor has moved since the last step (its farthest point, L1).
+        let mut inc_travel = 0.0f32;
+        for i in 0..self.incisor_len {
+            inc[i] = jaw.apply(self.incisor[i]);
+            let was = st.last_jaw.apply(self.incisor[i]);
+            inc_travel = inc_travel.max((inc[i][0] - was[0]).abs() + (inc[i][1] - was[1]).abs());
+        }
+        st.last_jaw = *jaw;
+        let incl = &inc[..self.incisor_len];
+        // Signed distances at the predicted positions.
+        let mut near = [[None; 2]; OUTLINE_LEN];
+        let pred = &mut out.predicted_mm;
+        for (i, &n) in OUTLINE.iter().enumerate() {
+            pred[i] = [x[n][0] + dt * v[n][0], x[n][1] + dt * v[n][1]];
+            // Broad phase: a node known to be farther from a wall than the contact band, by
+            // more than it (and the incisor with the jaw) has moved since, is not queried. Only
+            // a full search's answer lets a node be skipped: the local search from the hint can
+            // stop at a fold of the wall far from the part the node is at.
+            let travel =
+                (pred[i][0] - st.judged_mm[i][0]).abs() + (pred[i][1] - st.judged_mm[i][1]).abs();
+            st.judged_mm[i] = pred[i];
+            for (w, (contour, moved)) in [(wall, travel), (incl, travel + inc_travel)]
+                .into_iter()
+                .enumerate()
+            {
+                st.slack_mm[i][w] -= moved;
+                // The held nodes move with the jaw and the hyoid; only their touching the
+                // incisor is flagged.
+                if st.slack_mm[i][w] > 0.0 || w == 0 && is_held(n) {
+                    continue;
+                }
+                let h = st.hints[i][w] as usize;
+                near[i][w] = nearest_robust(contour, pred[i], h, CONTACT_BAND_MM);
+                if let Some(q) = near[i][w] {
+                    st.hints[i][w] = q.segment as u8;
+                    st.slack_mm[i][w] = q.distance_mm - CONTACT_BAND_MM;
+                }
+            }
+        }
+        let (wall_normal, gap) = (&mut out.wall_normal, &mut out.gap_mm);
+        let dist = |i: usize, w: usize| near[i][w].map_or(f32::MAX, |q: Nearest| q.distance_mm);
+        for (i, &n) in OUTLINE.iter().enumerate() {
+            st.force_n[i] = 0.0;
+            st.wall[i] = false;
+            st.incisor[i] = false;
+            for w in 0..2 {
+                let Some(q) = near[i][w] else { continue };
+                let pen = -q.distance_mm;
+                if pen <= 0.0 {
+                    // Near a wall, the incompressibility projection must not push the node in.
+                    if pen > -CONTACT_BAND_MM && !is_held(n) && -pen < gap[n] {
+                        wall_normal[n] = q.normal;
+                        gap[n] = -pen;
+                    }
+                    continue;
+                }
+                if w == 0 {
+                    st.wall[i] = true;
+                } else {
+                    st.incisor[i] = true;
+                }
+                if is_held(n) {
+                    continue;
+                }
+                // Contact chord: the outline inside the wall on either side of the node.
+                let mut chord = 0.0;
+                for j in [i.wrapping_sub(1), i + 1] {
+                    if j >= OUTLINE_LEN {
+                        continue;
+                    }
+                    let seg = norm(sub(pred[j], pred[i]));
+                    let dj = dist(j, w);
+                    let inside = if dj < 0.0 { 1.0 } else { pen / (pen + dj) };
+                    chord += 0.5 * seg * inside;
+                }
+                let nrm = q.normal;
+                let vn = v[n][0] * nrm[0] + v[n][1] * nrm[1];
+                let (vn_new, force) = cp.resolve(dia[n], vn, pen, chord, dt);
+                let dv = vn_new - vn;
+                wall_normal[n] = nrm;
+                gap[n] = (dt * dv - pen).max(0.0);
+                // Penetration left after the step (the projection cannot deepen it).
+                st.max_penetration_mm = st.max_penetration_mm.max(pen - dt * dv);
+                v[n][0] += dv * nrm[0];
+                v[n][1] += dv * nrm[1];
+                if cp.friction > 0.0 {
+                    let t = [-nrm[1], nrm[0]];
+                    let vt = v[n][0] * t[0] + v[n][1] * t[1];
+                    let stop = (cp.friction * force * dt / dia[n]).min(vt.abs());
+                    let dvt = -stop * vt.signum();
+                    v[n][0] += dvt * t[0];
+                    v[n][1] += dvt * t[1];
+                }
+                st.force_n[i] += force;
+            }
+        }
+    }
+
+    /// Stage 7 of the plant's step: caps the penetration. Should one step have carried an
+    /// outline node more than 0.5 mm into a wall (an abrupt command, the projection after a jaw
+    /// jump), it is put back to that depth; the penalty does the rest over the next steps.
+    #[inline]
+    pub fn cap_penetration(
+        &self,
+        found: &ContactStep,
+        st: &TongueContact,
+        x: &mut [[f32; 2]; NODES],
+    ) {
+        let wall = self.outer();
+        let inc = &found.incisor_mm[..self.incisor_len];
+        let pred = &found.predicted_mm;
+        for (i, &n) in OUTLINE.iter().enumerate() {
+            if is_held(n) {
+                continue;
+            }
+            for (w, contour) in [wall, inc].into_iter().enumerate() {
+                // How far the node ended from where its contact was judged; a node that was
+                // farther from the wall than that (beyond the band) cannot be in it.
+                let moved = (x[n][0] - pred[i][0]).abs() + (x[n][1] - pred[i][1]).abs();
+                if st.slack_mm[i][w] + CONTACT_BAND_MM + MAX_PENETRATION_MM > moved {
+                    continue;
+                }
+                let h = st.hints[i][w] as usize;
+                let q = nearest_robust(contour, x[n], h, CONTACT_BAND_MM);
+                if let Some(q) = q
+                    && q.distance_mm < -MAX_PENETRATION_MM
+                {
+                    let push = -MAX_PENETRATION_MM - q.distance_mm;
+                    x[n][0] += push * q.normal[0];
+                    x[n][1] += push * q.normal[1];
+                }
+            }
+        }
+    }
+}
+
+#[inline]
+fn sub(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+#[inline]
+fn norm(a: [f32; 2]) -> f32 {
+    libm::sqrtf(a[0] * a[0] + a[1] * a[1])
 }
 
 #[cfg(test)]

@@ -33,6 +33,9 @@
 use core::fmt;
 
 use crate::approx;
+use crate::articulators::Articulators;
+use crate::speaker::{Anchor, MAX_CHAIN, MAX_FIBRES, NODES, Speaker, SpeakerError};
+use crate::tongue::{ImplicitStep, is_held};
 
 /// Number of muscles.
 pub const MUSCLES: usize = 7;
@@ -317,6 +320,458 @@ pub const FIBRE_SOLVER_STEPS: usize = 3;
 
 /// Muscle commands and states, one entry per muscle in [`Muscle::ALL`] order.
 pub type PerMuscle<T> = [T; MUSCLES];
+
+/// Most mesh nodes one fibre acts on (its points' nodes, each counted once).
+const MAX_FIBRE_NODES: usize = 2 * MAX_CHAIN;
+
+/// Capacity of the pool of fibre nodes, all fibres together.
+const FIBRE_NODE_POOL: usize = 128;
+
+/// Capacity of the pool of fibre points, all fibres together.
+const FIBRE_POINT_POOL: usize = 128;
+
+/// One fibre point as the plant walks it: its two mesh nodes, their slots among its fibre's
+/// nodes, and the second node's weight.
+#[derive(Clone, Copy, Debug)]
+struct PointSlots {
+    a: u8,
+    b: u8,
+    slot: [u8; 2],
+    w: f32,
+}
+
+impl PointSlots {
+    const EMPTY: PointSlots = PointSlots {
+        a: 0,
+        b: 0,
+        slot: [0, 0],
+        w: 0.0,
+    };
+}
+
+/// Geometry of one fibre during a mechanics step.
+#[derive(Clone, Copy, Debug)]
+struct FibreGeom {
+    /// Length, mm.
+    len: f32,
+    /// Rate of length from held nodes and anchors, mm/s.
+    kin: f32,
+    /// λ under the current command, mm.
+    lambda: f32,
+}
+
+impl FibreGeom {
+    const EMPTY: FibreGeom = FibreGeom {
+        len: 0.0,
+        kin: 0.0,
+        lambda: 0.0,
+    };
+}
+
+/// The tension of every fibre: the state the fibre stages carry from step to step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FibreState {
+    /// Tension of each fibre, N.
+    pub force_n: [f32; MAX_FIBRES],
+    /// Rate of length of each fibre at the end of the last mechanics step, mm/s (the warm
+    /// start of its implicit tension).
+    pub rate_mm_s: [f32; MAX_FIBRES],
+}
+
+impl FibreState {
+    /// Every fibre slack and still.
+    pub const REST: FibreState = FibreState {
+        force_n: [0.0; MAX_FIBRES],
+        rate_mm_s: [0.0; MAX_FIBRES],
+    };
+}
+
+/// What [`Fibres::measure`] finds for [`Fibres::tension`] within one mechanics step: each
+/// fibre's length, kinematic rate and λ, and its gradient `∂l/∂x` at its nodes. Rewritten every
+/// step.
+#[derive(Clone, Copy, Debug)]
+pub struct FibreScratch {
+    geom: [FibreGeom; MAX_FIBRES],
+    /// ∂l/∂x of each fibre at each of its nodes, laid out as [`Fibres`]' node pool.
+    grad: [[f32; 2]; FIBRE_NODE_POOL],
+}
+
+impl FibreScratch {
+    /// Empty scratch.
+    pub const EMPTY: FibreScratch = FibreScratch {
+        geom: [FibreGeom::EMPTY; MAX_FIBRES],
+        grad: [[0.0; 2]; FIBRE_NODE_POOL],
+    };
+}
+
+/// The fibres of a speaker's muscles as the plant walks them, fixed at construction: each
+/// fibre's points and the mesh nodes they lie between (in shared pools rather than in
+/// per-fibre arrays of the longest chain's size), rest length, λ scaling, strength and
+/// insertion.
+#[derive(Clone, Debug)]
+pub struct Fibres {
+    count: usize,
+    muscle: [Muscle; MAX_FIBRES],
+    anchor: [Anchor; MAX_FIBRES],
+    /// Each fibre's insertion at rest, mm (where it has one).
+    anchor_mm: [[f32; 2]; MAX_FIBRES],
+    /// Rest length of each fibre, mm.
+    rest_mm: [f32; MAX_FIBRES],
+    /// Fibre rest length over its muscle's longest fibre.
+    ratio: [f32; MAX_FIBRES],
+    /// The mesh nodes the fibres act on, fibre after fibre, each fibre's own once.
+    nodes: [u8; FIBRE_NODE_POOL],
+    /// Each fibre's nodes in `nodes`: `[first, count]`.
+    node_span: [[u8; 2]; MAX_FIBRES],
+    /// The fibres' points, fibre after fibre in chain order.
+    points: [PointSlots; FIBRE_POINT_POOL],
+    /// Each fibre's points in `points`: `[first, count]`.
+    point_span: [[u8; 2]; MAX_FIBRES],
+    /// ρ of each fibre (muscle ρ × fibre strength), N.
+    rho_n: [f32; MAX_FIBRES],
+    /// Number of fibres per muscle.
+    per_muscle: PerMuscle<f32>,
+    /// [`LambdaModel::max_shortening_rate`], 1/s.
+    shortening_limit: f32,
+    /// The rest λ margin above each fibre's rest length, mm (`PlantParams::rest_lambda_margin_mm`).
+    margin_mm: f32,
+    model: LambdaModel,
+}
+
+#[inline]
+fn sub(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+#[inline]
+fn norm(a: [f32; 2]) -> f32 {
+    libm::sqrtf(a[0] * a[0] + a[1] * a[1])
+}
+
+impl Fibres {
+    /// The fibres of `speaker` (valid), whose rest λ lies `margin_mm` above the rest length,
+    /// with force law `model`. Fails if the fibres overflow the pools or one is shorter than
+    /// 1 mm.
+    pub fn new(
+        speaker: &Speaker,
+        margin_mm: f32,
+        model: &LambdaModel,
+    ) -> Result<Fibres, SpeakerError> {
+        let x0 = speaker.rest_nodes_mm;
+        let mut f = Fibres {
+            count: speaker.fibres().len(),
+            muscle: [Muscle::Ggp; MAX_FIBRES],
+            anchor: [Anchor::None; MAX_FIBRES],
+            anchor_mm: [[0.0; 2]; MAX_FIBRES],
+            rest_mm: [0.0; MAX_FIBRES],
+            ratio: [0.0; MAX_FIBRES],
+            nodes: [0u8; FIBRE_NODE_POOL],
+            node_span: [[0u8; 2]; MAX_FIBRES],
+            points: [PointSlots::EMPTY; FIBRE_POINT_POOL],
+            point_span: [[0u8; 2]; MAX_FIBRES],
+            rho_n: [0.0; MAX_FIBRES],
+            per_muscle: [0.0; MUSCLES],
+            shortening_limit: model.max_shortening_rate(),
+            margin_mm,
+            model: *model,
+        };
+        let mut longest = [0.0f32; MUSCLES];
+        let (mut node_end, mut point_end) = (0usize, 0usize);
+        for (k, fb) in speaker.fibres().iter().enumerate() {
+            let pts = fb.points();
+            let mut len = 0.0;
+            if let Some(p) = speaker.anchor_mm(fb.anchor) {
+                len += norm(sub(pts[0].at(&x0), p));
+            }
+            for w in pts.windows(2) {
+                len += norm(sub(w[1].at(&x0), w[0].at(&x0)));
+            }
+            // The nodes the fibre acts on, each once, and its points' slots among them.
+            if point_end + pts.len() > FIBRE_POINT_POOL {
+                return Err(SpeakerError::TooManyFibres);
+            }
+            let first = node_end;
+            for (i, p) in pts.iter().enumerate() {
+                let mut slot = [0u8; 2];
+                for (j, n) in [p.a, p.b].into_iter().enumerate() {
+                    let s = match f.nodes[first..node_end].iter().position(|&q| q == n) {
+                        Some(s) => s,
+                        None if node_end < FIBRE_NODE_POOL => {
+                            f.nodes[node_end] = n;
+                            node_end += 1;
+                            node_end - 1 - first
+                        }
+                        None => return Err(SpeakerError::TooManyFibres),
+                    };
+                    slot[j] = s as u8;
+                }
+                f.points[point_end + i] = PointSlots {
+                    a: p.a,
+                    b: p.b,
+                    slot,
+                    w: p.w(),
+                };
+            }
+            f.node_span[k] = [first as u8, (node_end - first) as u8];
+            f.point_span[k] = [point_end as u8, pts.len() as u8];
+            point_end += pts.len();
+            if len.is_nan() || len <= 1.0 {
+                return Err(SpeakerError::BadFibre { fibre: k });
+            }
+            f.rest_mm[k] = len;
+            let m = fb.muscle.index();
+            longest[m] = longest[m].max(len);
+            f.per_muscle[m] += 1.0;
+            f.rho_n[k] = speaker.fibre_rho_n[m] * fb.strength;
+            f.muscle[k] = fb.muscle;
+            f.anchor[k] = fb.anchor;
+            f.anchor_mm[k] = match fb.anchor {
+                Anchor::Styloid => speaker.styloid_mm,
+                a => speaker.anchor_mm(a).unwrap_or(speaker.styloid_mm),
+            };
+        }
+        for k in 0..f.count {
+            f.ratio[k] = f.rest_mm[k] / longest[f.muscle[k].index()];
+        }
+        Ok(f)
+    }
+
+    /// λ of fibre `k` under its muscle's shift `delta_mm` (see [`fibre_lambda`]).
+    #[inline]
+    fn lambda_mm(&self, k: usize, delta_mm: f32) -> f32 {
+        fibre_lambda(
+            self.rest_mm[k],
+            self.ratio[k],
+            self.margin_mm,
+            delta_mm,
+            self.muscle[k].lambda_range_mm(),
+        )
+    }
+
+    /// λ of each muscle's longest fibre under the shifts `delta_mm`, mm.
+    pub fn longest_lambda_mm(&self, delta_mm: &PerMuscle<f32>) -> PerMuscle<f32> {
+        let mut out = [0.0; MUSCLES];
+        for k in 0..self.count {
+            let m = self.muscle[k].index();
+            if self.ratio[k] >= 1.0 - 1e-6 {
+                out[m] = self.lambda_mm(k, delta_mm[m]);
+            }
+        }
+        out
+    }
+
+    /// Total tension of each muscle (sum over its fibres), N.
+    #[inline]
+    pub fn muscle_force_n(&self, st: &FibreState) -> PerMuscle<f32> {
+        let mut out = [0.0; MUSCLES];
+        for k in 0..self.count {
+            out[self.muscle[k].index()] += st.force_n[k];
+        }
+        out
+    }
+
+    /// Mean tension of each muscle's fibres, N (what stiffens its region of the tongue).
+    #[inline]
+    pub fn mean_force_n(&self, st: &FibreState) -> PerMuscle<f32> {
+        let mut mean = self.muscle_force_n(st);
+        for m in 0..MUSCLES {
+            mean[m] /= self.per_muscle[m].max(1.0);
+        }
+        mean
+    }
+
+    /// Stage 2 of the plant's step, the fibres' part: each fibre's length, the kinematic part
+    /// of its rate (from the held nodes `x`, `v` and the hyoid's motion in `art`), its λ under
+    /// `delta_lambda_mm` and its gradient `∂l/∂x`, into `scratch`; and the transverse
+    /// (geometric) stiffness of each tensed fibre, T/l per adjacent segment with the tension
+    /// bound by last step's (or the saturation beyond threshold), added to the free nodes'
+    /// diagonal stiffness `kd` (N/mm). The tension itself is found by [`Fibres::tension`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn measure(
+        &self,
+        x: &[[f32; 2]; NODES],
+        v: &[[f32; 2]; NODES],
+        art: &Articulators,
+        delta_lambda_mm: &PerMuscle<f32>,
+        st: &FibreState,
+        scratch: &mut FibreScratch,
+        kd: &mut [f32; NODES],
+    ) {
+        let lar = art.larynx_motion();
+        for k in 0..self.count {
+            let [p0, np] = self.point_span[k].map(usize::from);
+            let pts = &self.points[p0..p0 + np];
+            let [n0, nn] = self.node_span[k].map(usize::from);
+            let fg = &mut scratch.geom[k];
+            fg.len = 0.0;
+            fg.kin = 0.0;
+            // Walk the chain once: each point's ∂l/∂p is the unit vector of the segment before
+            // it (from the insertion, if any) less that of the segment after it; it passes to
+            // the point's two nodes by their weights, with the Σ 1/l of its two segments (the
+            // transverse stiffness per unit tension).
+            let g = &mut scratch.grad[n0..n0 + nn];
+            for gi in g.iter_mut() {
+                *gi = [0.0, 0.0];
+            }
+            let mut il = [0.0f32; MAX_FIBRE_NODES];
+            let at = |pt: &PointSlots| {
+                let xa = x[pt.a as usize];
+                if pt.w == 0.0 {
+                    xa
+                } else {
+                    let xb = x[pt.b as usize];
+                    [
+                        xa[0] + pt.w * (xb[0] - xa[0]),
+                        xa[1] + pt.w * (xb[1] - xa[1]),
+                    ]
+                }
+            };
+            let mut here = at(&pts[0]);
+            let (mut u_prev, mut il_prev) = ([0.0f32; 2], 0.0f32);
+            let anchor = self.anchor[k];
+            if anchor != Anchor::None {
+                // The styloid is fixed to the skull; the hyoid insertions move with the larynx.
+                let a = if anchor == Anchor::Styloid {
+                    self.anchor_mm[k]
+                } else {
+                    lar.apply(self.anchor_mm[k])
+                };
+                let d = sub(here, a);
+                let l = norm(d).max(1e-6);
+                fg.len += l;
+                u_prev = [d[0] / l, d[1] / l];
+                il_prev = 1.0 / l;
+                // The hyoid's own motion lengthens or shortens the fibre too.
+                let va = if anchor == Anchor::Styloid {
+                    0.0
+                } else {
+                    art.larynx.qdot
+                };
+                fg.kin -= u_prev[1] * va;
+            }
+            for (i, pt) in pts.iter().enumerate() {
+                let (mut u, mut il_next) = ([0.0f32; 2], 0.0f32);
+                let mut next = here;
+                if i + 1 < np {
+                    next = at(&pts[i + 1]);
+                    let d = sub(next, here);
+                    let l = norm(d).max(1e-6);
+                    fg.len += l;
+                    u = [d[0] / l, d[1] / l];
+                    il_next = 1.0 / l;
+                }
+                let gp = [u_prev[0] - u[0], u_prev[1] - u[1]];
+                let ilp = il_prev + il_next;
+                let [sa, sb] = pt.slot.map(usize::from);
+                let wa = 1.0 - pt.w;
+                g[sa][0] += wa * gp[0];
+                g[sa][1] += wa * gp[1];
+                il[sa] += wa * ilp;
+                if pt.w > 0.0 {
+                    g[sb][0] += pt.w * gp[0];
+                    g[sb][1] += pt.w * gp[1];
+                    il[sb] += pt.w * ilp;
+                }
+                here = next;
+                u_prev = u;
+                il_prev = il_next;
+            }
+            // The tension after this step is not known yet: bound it by the saturation when
+            // the fibre is beyond its threshold, by last step's tension otherwise.
+            let lambda = self.lambda_mm(k, delta_lambda_mm[self.muscle[k].index()]);
+            fg.lambda = lambda;
+            let t = if fg.len > lambda {
+                self.model.saturation_n
+            } else {
+                st.force_n[k]
+            };
+            for (i, &n) in self.nodes[n0..n0 + nn].iter().enumerate() {
+                let n = n as usize;
+                if is_held(n) {
+                    let v = v[n];
+                    fg.kin += g[i][0] * v[0] + g[i][1] * v[1];
+                } else {
+                    kd[n] += t * il[i];
+                }
+            }
+        }
+    }
+
+    /// Stage 4 of the plant's step: each fibre's tension by backward Euler along its own
+    /// length, fibre after fibre, applied to the free nodes' velocities `v` (mm/s). With the
+    /// other forces applied (`v` after the velocity update of `step`), the fibre's rate would
+    /// be s₀; its tension F acts through g = ∂l/∂x on the free nodes, so its rate at the end of
+    /// the step is s = s₀ − w dt F(l + dt s, s) with w = Σ |g_i|² / d_i (`d` the update's
+    /// diagonal). F is non-decreasing in length and rate (saturation included), so this scalar
+    /// equation has one root ([`LambdaModel::implicit_force`]).
+    #[inline]
+    pub fn tension(
+        &self,
+        step: &ImplicitStep,
+        scratch: &FibreScratch,
+        v: &mut [[f32; 2]; NODES],
+        st: &mut FibreState,
+    ) {
+        let dt = step.dt_s;
+        let dia = &step.diagonal;
+        for k in 0..self.count {
+            let [n0, nn] = self.node_span[k].map(usize::from);
+            let ch = &self.nodes[n0..n0 + nn];
+            let fg = &scratch.geom[k];
+            let g = &scratch.grad[n0..n0 + nn];
+            let mut s0 = fg.kin;
+            let mut w = 0.0;
+            for (i, &n) in ch.iter().enumerate() {
+                let n = n as usize;
+                if is_held(n) {
+                    continue;
+                }
+                s0 += g[i][0] * v[n][0] + g[i][1] * v[n][1];
+                w += (g[i][0] * g[i][0] + g[i][1] * g[i][1]) / dia[n];
+            }
+            let rest = self.rest_mm[k];
+            let vmin = self.shortening_limit * rest;
+            let (t, rate) = self.model.implicit_force(
+                self.rho_n[k],
+                fg.len,
+                s0,
+                rest,
+                fg.lambda,
+                dt,
+                w * dt,
+                vmin,
+                st.rate_mm_s[k],
+                FIBRE_SOLVER_STEPS,
+            );
+            st.rate_mm_s[k] = rate;
+            st.force_n[k] = t;
+            if t > 0.0 {
+                let dtt = dt * t;
+                for (i, &n) in ch.iter().enumerate() {
+                    let n = n as usize;
+                    if is_held(n) {
+                        continue;
+                    }
+                    let q = dtt / dia[n];
+                    v[n][0] -= g[i][0] * q;
+                    v[n][1] -= g[i][1] * q;
+                }
+            }
+        }
+    }
+}
+
+/// λ of a fibre, mm: its rest length `rest_mm`, plus its muscle's shift `delta_mm` scaled by
+/// `ratio` (the fibre's rest length over its muscle's longest, as in Payan & Perrier), plus the
+/// rest margin `margin_mm`, which fades linearly to nothing at either end of the muscle's range
+/// ±`range_mm`. So the rest command (0) puts every fibre `margin_mm` above its rest length, and
+/// the full range spans exactly the reference model's λ range, `rest_mm ± ratio · range_mm`
+/// (full activation pulls the longest fibre toward its rest length less 20 mm, not less 17).
+#[inline]
+fn fibre_lambda(rest_mm: f32, ratio: f32, margin_mm: f32, delta_mm: f32, range_mm: f32) -> f32 {
+    rest_mm + ratio * delta_mm + margin_mm * (1.0 - (delta_mm.abs() / range_mm).min(1.0))
+}
 
 #[cfg(test)]
 mod tests {

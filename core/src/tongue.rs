@@ -33,9 +33,11 @@
 //!
 //! Units: mm, N, s; masses in N·s²/mm (kg × 10⁻³), stiffnesses in N/mm.
 
+use crate::articulators::Rigid;
 use crate::muscle::{MUSCLES, Muscle};
+use crate::plant::{PlantError, check};
 use crate::speaker::{
-    COLS, ELEMENTS, HYOID_NODE, NODES, Speaker, element_nodes, node, polygon_area,
+    COLS, ELEMENTS, HYOID_NODE, NODES, ROWS, Speaker, element_nodes, node, polygon_area,
 };
 
 /// Material and load parameters of the tongue tissue.
@@ -74,6 +76,35 @@ pub struct TissueParams {
     /// Keep every element's area exactly (true, default), or let it change under the bulk
     /// modulus of [`TissueParams::poisson`] (false), scaled by activation like the shear.
     pub exact_incompressibility: bool,
+}
+
+impl TissueParams {
+    /// Checks every parameter's range.
+    pub fn validate(&self) -> Result<(), PlantError> {
+        check("youngs_rest_kpa", self.youngs_rest_kpa, 0.0, 1e4)?;
+        check(
+            "youngs_max_kpa",
+            self.youngs_max_kpa,
+            self.youngs_rest_kpa * 0.999,
+            1e4,
+        )?;
+        check("poisson", self.poisson, -0.99, 0.4999)?;
+        check("damping_n_s_per_mm", self.damping_n_s_per_mm, 0.0, 100.0)?;
+        check("gravity_m_s2", self.gravity_m_s2 + 1.0, 0.0, 101.0)?;
+        check(
+            "floor_stiffness_n_per_mm",
+            self.floor_stiffness_n_per_mm + 1.0,
+            0.0,
+            1e3,
+        )?;
+        check("area_sweeps", self.area_sweeps as f32 + 1.0, 0.5, 17.0)?;
+        check(
+            "pressure_smoothing",
+            self.pressure_smoothing + 1.0,
+            0.0,
+            2.0,
+        )
+    }
 }
 
 impl Default for TissueParams {
@@ -410,6 +441,110 @@ impl TongueModel {
         m
     }
 
+    /// Stiffening factor of each element (see [`TongueModel::stiffening`]) under the muscles'
+    /// mean fibre tensions `mean_force_n`, N.
+    #[inline]
+    pub fn stiffness(&self, mean_force_n: &[f32; MUSCLES]) -> [f32; ELEMENTS] {
+        let mut stiff = [1.0f32; ELEMENTS];
+        self.stiffening(mean_force_n, &mut stiff);
+        stiff
+    }
+
+    /// Stage 2 of the plant's step, the tissue's part: gravity, the co-rotated elasticity of
+    /// positions `x` with element stiffening `stiff`, the warm-start pressure `pressure` (N/mm)
+    /// and the floor-of-mouth spring, whose anchors lie between the jaw's insertion (`jaw`)
+    /// and the hyoid's (`lar`) as the floor nodes lie between them at rest (`rest`).
+    #[inline]
+    pub fn tissue_loads(
+        &self,
+        x: &[[f32; 2]; NODES],
+        stiff: &[f32; ELEMENTS],
+        pressure: &[f32; ELEMENTS],
+        rest: &[[f32; 2]; NODES],
+        jaw: &Rigid,
+        lar: &Rigid,
+    ) -> Loads {
+        let mut l = Loads {
+            force_n: [[0.0; 2]; NODES],
+            stiffness_n_per_mm: [0.0; NODES],
+        };
+        let (f, kd) = (&mut l.force_n, &mut l.stiffness_n_per_mm);
+        for n in 0..NODES {
+            f[n][1] = self.gravity_n[n];
+        }
+        self.add_elastic(x, stiff, f, kd);
+        self.add_pressure(x, pressure, f);
+        for (i, &n) in FLOOR_NODES.iter().enumerate() {
+            let w = (i + 1) as f32 / (COLS - 1) as f32;
+            let a = jaw.apply(rest[n]);
+            let b = lar.apply(rest[n]);
+            let anchor = [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1])];
+            f[n][0] += self.floor_k * (anchor[0] - x[n][0]);
+            f[n][1] += self.floor_k * (anchor[1] - x[n][1]);
+            kd[n] += self.floor_k;
+        }
+        l
+    }
+
+    /// Stage 3 of the plant's step: the semi-implicit velocity update of the free nodes
+    /// (diagonal backward Euler), `(m + dt c + dt² k) v⁺ = m v + dt f + dt² k v` with the
+    /// loads' force `f` and diagonal stiffness bound `k`. Returns the update's diagonal.
+    #[inline]
+    pub fn update_velocities(
+        &self,
+        dt_s: f32,
+        loads: &Loads,
+        v: &mut [[f32; 2]; NODES],
+    ) -> ImplicitStep {
+        let dt = dt_s;
+        let (f, kd) = (&loads.force_n, &loads.stiffness_n_per_mm);
+        let mut out = ImplicitStep {
+            dt_s,
+            diagonal: [0.0; NODES],
+        };
+        let dia = &mut out.diagonal;
+        for n in 0..NODES {
+            if is_held(n) {
+                continue;
+            }
+            let m = self.mass[n];
+            let k2 = dt * dt * kd[n];
+            let d = m + dt * self.damping[n] + k2;
+            dia[n] = d;
+            v[n][0] = ((m + k2) * v[n][0] + dt * f[n][0]) / d;
+            v[n][1] = ((m + k2) * v[n][1] + dt * f[n][1]) / d;
+        }
+        out
+    }
+
+    /// Stage 6 of the plant's step, second half: projects the positions `x` back onto the
+    /// elements' rest areas (incompressibility, compliant by the bulk stiffness times the
+    /// stiffening `stiff`), keeping a node within `gap_mm[n]` of a wall along `wall_normal[n]`
+    /// from being pushed into it, warm-started from and writing back the element pressures
+    /// `pressure` (N/mm).
+    #[inline]
+    pub fn keep_areas(
+        &self,
+        dt_s: f32,
+        stiff: &[f32; ELEMENTS],
+        wall_normal: &[[f32; 2]; NODES],
+        gap_mm: &mut [f32; NODES],
+        x: &mut [[f32; 2]; NODES],
+        pressure: &mut [f32; ELEMENTS],
+    ) {
+        let dt = dt_s;
+        let mut impulse = [0.0f32; ELEMENTS];
+        let mut compliance = [0.0f32; ELEMENTS];
+        for e in 0..ELEMENTS {
+            impulse[e] = pressure[e] * dt * dt;
+            compliance[e] = 1.0 / (stiff[e] * self.bulk_k[e] * dt * dt);
+        }
+        self.project_areas(x, wall_normal, gap_mm, &compliance, &mut impulse);
+        for (p, i) in pressure.iter_mut().zip(&impulse) {
+            *p = i / (dt * dt);
+        }
+    }
+
     /// Stiffening factor of each element (≥ 1) from the mean fibre force of each muscle, N:
     /// `1 + Σ_m φ_m g_m min(F̄_m / k_m, 1)` over the muscles whose region covers the share `φ_m`
     /// of the element (the area average of the reference model's stiffened and unstiffened
@@ -604,6 +739,115 @@ impl TongueModel {
         (0..ELEMENTS)
             .map(|e| polygon_area(&element_nodes(e).map(|n| x[n])))
             .sum()
+    }
+}
+
+/// Forces on the tongue's nodes for one mechanics step and the rotation-invariant bound of
+/// each node's diagonal stiffness (elastic blocks, the floor spring, the fibres' transverse
+/// stiffness), gathered by stage 2 of the plant's step.
+#[derive(Clone, Copy, Debug)]
+pub struct Loads {
+    /// Force on each node, N.
+    pub force_n: [[f32; 2]; NODES],
+    /// Diagonal stiffness bound of each node, N/mm.
+    pub stiffness_n_per_mm: [f32; NODES],
+}
+
+/// The semi-implicit velocity update of one mechanics step, as the later stages see it: the
+/// step and each free node's diagonal `d = m + dt c + dt² k` (N·s²/mm; 0 for held nodes).
+#[derive(Clone, Copy, Debug)]
+pub struct ImplicitStep {
+    /// The mechanics step, s.
+    pub dt_s: f32,
+    /// Diagonal of each node's update, N·s²/mm.
+    pub diagonal: [f32; NODES],
+}
+
+/// Stage 1 of the plant's step: the nodes the articulators hold follow them, the insertion
+/// column with the jaw's motion `jaw` and the root node with the hyoid's `lar`, from their rest
+/// positions `rest`; their velocities `v` (mm/s) are the move over `dt_s`.
+#[inline]
+pub fn hold_nodes(
+    rest: &[[f32; 2]; NODES],
+    jaw: &Rigid,
+    lar: &Rigid,
+    dt_s: f32,
+    x: &mut [[f32; 2]; NODES],
+    v: &mut [[f32; 2]; NODES],
+) {
+    let dt = dt_s;
+    for r in 0..ROWS {
+        let n = r * COLS;
+        let p = jaw.apply(rest[n]);
+        v[n] = [(p[0] - x[n][0]) / dt, (p[1] - x[n][1]) / dt];
+        x[n] = p;
+    }
+    let p = lar.apply(rest[HYOID_NODE]);
+    v[HYOID_NODE] = [
+        (p[0] - x[HYOID_NODE][0]) / dt,
+        (p[1] - x[HYOID_NODE][1]) / dt,
+    ];
+    x[HYOID_NODE] = p;
+}
+
+/// Pulls each element's warm-start pressure toward the mean of its edge neighbours by `beta`:
+/// damps the checkerboard pressure mode of one-pressure-per-quad incompressibility (Q1/P0),
+/// which no displacement sees but which the warm start would otherwise carry from step to step.
+pub fn smooth_pressure(p: &mut [f32; ELEMENTS], beta: f32) {
+    if beta <= 0.0 {
+        return;
+    }
+    const EC: usize = COLS - 1;
+    let old = *p;
+    for e in 0..ELEMENTS {
+        let (r, c) = (e / EC, e % EC);
+        let mut sum = 0.0;
+        let mut n = 0.0;
+        if r > 0 {
+            sum += old[e - EC];
+            n += 1.0;
+        }
+        if r + 1 < ROWS - 1 {
+            sum += old[e + EC];
+            n += 1.0;
+        }
+        if c > 0 {
+            sum += old[e - 1];
+            n += 1.0;
+        }
+        if c + 1 < EC {
+            sum += old[e + 1];
+            n += 1.0;
+        }
+        p[e] = old[e] + beta * (sum / n - old[e]);
+    }
+}
+
+/// Stage 6 of the plant's step, first half: every free node moves by `dt_s v`.
+#[inline]
+pub fn advance_positions(dt_s: f32, x: &mut [[f32; 2]; NODES], v: &[[f32; 2]; NODES]) {
+    for n in 0..NODES {
+        if !is_held(n) {
+            x[n][0] += dt_s * v[n][0];
+            x[n][1] += dt_s * v[n][1];
+        }
+    }
+}
+
+/// The end of the plant's step: each free node's velocity takes up what the projections did
+/// to its position since it was `moved` ([`advance_positions`]), over `dt_s`.
+#[inline]
+pub fn correct_velocities(
+    moved: &[[f32; 2]; NODES],
+    x: &[[f32; 2]; NODES],
+    dt_s: f32,
+    v: &mut [[f32; 2]; NODES],
+) {
+    for n in 0..NODES {
+        if !is_held(n) {
+            v[n][0] += (x[n][0] - moved[n][0]) / dt_s;
+            v[n][1] += (x[n][1] - moved[n][1]) / dt_s;
+        }
     }
 }
 

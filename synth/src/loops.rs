@@ -232,7 +232,7 @@ pub fn run(seq: &Sequence, friction: f32, lib: &Library) -> Result<Run> {
             r.surface_mm.push(p.surface_mm());
             let st = p.state();
             r.contact
-                .push(core::array::from_fn(|i| st.contact_wall[i + COLS - 1]));
+                .push(core::array::from_fn(|i| st.contact.wall[i + COLS - 1]));
             r.closed.push(p.area_function().areas_cm2().contains(&0.0));
         },
         &mut |_| {},

@@ -200,7 +200,7 @@ fn draw(
         }
         chain.extend(f.points().iter().map(|p| p.at(x)));
         // Line width grows with the fibre's tension (1 px at rest, 4 px at saturation).
-        let tension = plant.state().fibre_force_n[k];
+        let tension = plant.state().fibres.force_n[k];
         let width = 1 + (3.0 * (tension / 20.0).clamp(0.0, 1.0)).round() as u32;
         chart.draw_series(std::iter::once(PathElement::new(
             pts(&chain),
@@ -218,7 +218,7 @@ fn draw(
     }
     let st = plant.state();
     for (i, &n) in OUTLINE.iter().enumerate() {
-        if st.contact_wall[i] || st.contact_incisor[i] {
+        if st.contact.wall[i] || st.contact.incisor[i] {
             let p = x[n];
             chart.draw_series(std::iter::once(Circle::new(
                 (f64::from(p[0]), f64::from(p[1])),
