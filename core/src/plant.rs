@@ -1,46 +1,52 @@
 //! The plant: tongue, muscles, contact and the commanded articulators, stepped together, and the
 //! geometry that turns their shape into an area function.
 //!
-//! One [`Plant::step`] advances one control frame (a duration fixed at construction, about 1 ms)
-//! under one [`MotorCommand`]. The articulators ([`crate::articulators`]) follow every frame;
-//! the tongue mechanics and the grid measurement run at their own fixed step
-//! [`PlantParams::mechanics_step_s`] (2 ms by default: on every second 1 ms frame; on the frame
-//! between, only the lips and the velopharyngeal port of the area function follow; a frame
-//! longer than the step is split into sub-steps). Each mechanics step:
+//! One [`Plant::step`] advances one plant step ([`PlantParams::frame_s`], fixed at construction)
+//! under one [`MotorCommand`]. The synthesizer runs two plant steps of 2 ms per control frame
+//! (`round(fs/250)` samples, about 4 ms; the controller sends one command per control frame).
+//! The articulators ([`crate::articulators`]) follow every plant step; the tongue mechanics and
+//! the grid measurement run at their own fixed mechanics step [`PlantParams::mechanics_step_s`]
+//! (2 ms by default). A plant step shorter than the mechanics step runs the mechanics on every
+//! n-th plant step, and on the plant steps between only the lips and the velopharyngeal port of
+//! the area function follow; a plant step longer than it is split into mechanics steps. Each
+//! mechanics step is a sequence of stages, each in the module of its body part and given the
+//! state it reads and writes:
 //!
-//! 1. moves the held tongue nodes with the articulators (the insertion column with the jaw, the
-//!    root node with the hyoid);
-//! 2. gathers the forces on the free nodes: co-rotated elasticity with activation stiffening
-//!    ([`crate::tongue`]), gravity, the floor-of-mouth spring, and the incompressibility
-//!    pressure of the previous step (warm start);
-//! 3. updates velocities semi-implicitly:
+//! 1. [`tongue::hold_nodes`]: the held tongue nodes move with the articulators (the insertion
+//!    column with the jaw, the root node with the hyoid);
+//! 2. [`TongueModel::tissue_loads`] and [`Fibres::measure`]: the forces on the free nodes,
+//!    co-rotated elasticity with activation stiffening ([`crate::tongue`]), gravity, the
+//!    floor-of-mouth spring, and the incompressibility pressure of the previous step (warm
+//!    start); each fibre's length, rate, λ and gradient, and its transverse stiffness;
+//! 3. [`TongueModel::update_velocities`]: velocities semi-implicitly,
 //!    `(m + dt c + dt² k_i) v⁺ = m v + dt f + dt² k_i v`, with `c` the tissue damping and `k_i` a
 //!    rotation-invariant bound of the node's diagonal stiffness (elastic blocks, the floor
 //!    spring, and each tensed fibre's transverse stiffness T/l): a diagonal (Jacobi)
 //!    backward-Euler term that leaves every equilibrium unchanged and keeps the explicit
 //!    couplings stable at the 2 ms step for every stiffness up to 250 kPa;
-//! 4. finds each fibre's tension by backward Euler along its own length: with the other forces
-//!    applied the fibre would lengthen at `s₀`; its tension `F` acts on the free nodes through
-//!    `g = ∂l/∂x` (a fibre point between two nodes passes its share to each), so the end-of-step
-//!    rate solves the scalar equation
+//! 4. [`Fibres::tension`]: each fibre's tension by backward Euler along its own length: with the
+//!    other forces applied the fibre would lengthen at `s₀`; its tension `F` acts on the free
+//!    nodes through `g = ∂l/∂x` (a fibre point between two nodes passes its share to each), so
+//!    the end-of-step rate solves the scalar equation
 //!    `s = s₀ − dt Σ|g_i|²/m_i · F(l + dt s, s)` ([`LambdaModel::implicit_force`], a bracketed
 //!    Newton iteration warm-started from the last step), fibre after fibre;
-//! 5. resolves contact of the tongue outline with the outer wall (upper incisor, palate, velum,
-//!    pharynx) and the lower incisor (a solid, closed across its root) node by node along the
-//!    wall normal, with a linearised backward-Euler Marhefka–Orin penalty ([`crate::contact`])
-//!    and optional friction; a broad phase skips nodes that cannot have reached a wall since a
-//!    full search last found them far from it (by how far the node's judged position and the
-//!    incisor have moved since, not by the node's velocity, which misses what the
-//!    incompressibility projection and the jaw's held nodes do to it);
-//! 6. advances positions, projects them back onto the per-element rest areas
-//!    (incompressibility; a node near a wall is never pushed into it), corrects the velocities
-//!    by the projection over `dt`, and keeps the projection's multipliers as the next step's
+//! 5. [`Walls::resolve`]: contact of the tongue outline with the outer wall (upper incisor,
+//!    palate, velum, pharynx) and the lower incisor (a solid, closed across its root) node by
+//!    node along the wall normal, with a linearised backward-Euler Marhefka–Orin penalty
+//!    ([`crate::contact`]) and optional friction; a broad phase skips nodes that cannot have
+//!    reached a wall since a full search last found them far from it (by how far the node's
+//!    judged position and the incisor have moved since, not by the node's velocity, which
+//!    misses what the incompressibility projection and the jaw's held nodes do to it);
+//! 6. [`tongue::advance_positions`] and [`TongueModel::keep_areas`]: positions advance and are
+//!    projected back onto the per-element rest areas (incompressibility; a node near a wall is
+//!    never pushed into it), and the projection's multipliers are kept as the next step's
 //!    pressure;
-//! 7. caps the penetration: a node that ends the step more than 0.5 mm inside a wall (after an
-//!    abrupt command) is put back to that depth.
+//! 7. [`Walls::cap_penetration`] and [`tongue::correct_velocities`]: a node that ends the step
+//!    more than 0.5 mm inside a wall (after an abrupt command) is put back to that depth, and the
+//!    velocities take up what the projections did to the positions, over `dt`.
 //!
-//! After the frame the state is checked: a non-finite value rolls the plant back to the last
-//! good frame, freezes it there, raises [`Fault::NonFinite`] and asks for silence
+//! After the plant step the state is checked: a non-finite value rolls the plant back to the
+//! last good plant step, freezes it there, raises [`Fault::NonFinite`] and asks for silence
 //! ([`Plant::silenced`]). The geometry ([`crate::geometry`]) measures the tract after every
 //! mechanics step. Nothing in `step` allocates, panics or returns an error: all checks happen
 //! in [`Plant::new`].
@@ -68,13 +74,14 @@ pub use crate::contact::OUTLINE_LEN;
 /// Parameters of the plant, fixed at construction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantParams {
-    /// Duration of one control frame, s. Default 0.001. Must be in (0, 0.02].
+    /// Duration of one plant step ([`Plant::step`]), s. Default 0.001. Must be in (0, 0.02].
+    /// The synthesizer sets it to half its control frame (2 ms at every sample rate it runs).
     pub frame_s: f32,
-    /// Step of the tongue mechanics, s, in (0, 0.002]. Default 0.002. A frame longer than
-    /// this is divided into equal sub-steps no longer than it; a frame shorter than it (the
-    /// step must then be a whole number of frames) runs the mechanics and measures the grid on
-    /// every n-th frame; the articulators, the lip tube and the velopharyngeal port follow
-    /// every frame.
+    /// Step of the tongue mechanics, s, in (0, 0.002]. Default 0.002. A plant step longer than
+    /// this is divided into equal mechanics steps no longer than it; a plant step shorter than
+    /// it (the mechanics step must then be a whole number of plant steps) runs the mechanics and
+    /// measures the grid on every n-th plant step; the articulators, the lip tube and the
+    /// velopharyngeal port follow every plant step.
     pub mechanics_step_s: f32,
     /// Rest λ of every fibre above its rest length, mm: how far a quiet muscle can be stretched
     /// by the others (or by gravity) before its stretch reflex resists. Default 3: the rest
@@ -116,7 +123,7 @@ impl Default for PlantParams {
 pub enum Fault {
     /// A command field was NaN or infinite; the previous value was kept.
     NonFiniteCommand,
-    /// The state became non-finite; the plant rolled back to the last good frame.
+    /// The state became non-finite; the plant rolled back to the last good plant step.
     NonFinite,
 }
 
@@ -274,7 +281,7 @@ impl PlantParams {
             let every = libm::roundf(step / frame);
             if (every * frame - step).abs() > 1e-4 * step {
                 return Err(PlantError::Param {
-                    name: "mechanics_step_s (not a whole number of frames)",
+                    name: "mechanics_step_s (not a whole number of plant steps)",
                     value: step,
                 });
             }
@@ -330,14 +337,14 @@ impl Plant {
         self.measure();
     }
 
-    /// Advances one control frame under `cmd`. Never fails: out-of-range commands are clamped,
+    /// Advances one plant step under `cmd`. Never fails: out-of-range commands are clamped,
     /// non-finite ones ignored (and flagged), a non-finite state is rolled back.
     pub fn step(&mut self, cmd: &MotorCommand) {
         self.advance(cmd, true);
     }
 
     /// [`Plant::step`] without measuring the tract afterwards: the area function stays that of
-    /// the last measured frame (for a caller that needs it only every few frames; the
+    /// the last measured plant step (for a caller that needs it only every few steps; the
     /// mechanics, contact and articulators are the same).
     pub fn step_unmeasured(&mut self, cmd: &MotorCommand) {
         self.advance(cmd, false);
@@ -348,7 +355,7 @@ impl Plant {
         self.state.cmd = clamped;
         let frame = self.params.frame_s;
         if self.every > 1 {
-            // The articulators follow every frame; the tongue every `every` frames.
+            // The articulators follow every plant step; the tongue every `every` of them.
             self.step_articulators(frame);
             self.state.phase += 1;
             if self.state.phase >= self.every {
@@ -373,7 +380,7 @@ impl Plant {
                 self.measure();
             } else {
                 // Between mechanics steps the tongue, and so the grid, has not moved: only the
-                // lips and the velopharyngeal port follow the frame.
+                // lips and the velopharyngeal port follow the plant step.
                 self.geometry.measure_lips(&self.state.art, &mut self.area);
             }
         } else {
@@ -525,7 +532,7 @@ impl Plant {
         &self.params
     }
 
-    /// Mechanics sub-steps per frame, frames per mechanics step, and the step, s.
+    /// Mechanics steps per plant step, plant steps per mechanics step, and the mechanics step, s.
     pub fn mechanics(&self) -> (u32, u32, f32) {
         (self.substeps, self.every, self.dt_s)
     }
@@ -560,7 +567,7 @@ impl Plant {
         self.state.contact.force_n.iter().sum()
     }
 
-    /// Deepest penetration of a tongue node into a wall during the last frame, mm.
+    /// Deepest penetration of a tongue node into a wall during the last plant step, mm.
     pub fn max_penetration_mm(&self) -> f32 {
         self.state.contact.max_penetration_mm
     }
@@ -591,12 +598,12 @@ impl Plant {
         self.state.art.jaw_motion(self.speaker.condyle_mm)
     }
 
-    /// The area function of the last good frame.
+    /// The area function of the last good plant step.
     pub fn area_function(&self) -> &AreaFunction {
         &self.area
     }
 
-    /// The measured grid lines of the last good frame.
+    /// The measured grid lines of the last good plant step.
     pub fn tract(&self) -> &Tract {
         &self.tract
     }
@@ -717,8 +724,8 @@ mod tests {
 
     #[test]
     fn an_unmeasured_frame_changes_only_when_the_tract_is_measured() {
-        // Two plants under the same commands, one measuring every frame, one every other
-        // frame: the same mechanics, and the same tract whenever the second one measures.
+        // Two plants under the same commands, one measuring every plant step, one every other
+        // step: the same mechanics, and the same tract whenever the second one measures.
         let params = PlantParams {
             frame_s: 0.002,
             mechanics_step_s: 0.002,

@@ -33,8 +33,8 @@ pub struct EngineSettings {
     pub tail_s: f32,
     /// The postures the score's names refer to.
     pub library: Library,
-    /// The plant's parameters (contact friction, tissue, ...); its frame and mechanics step are
-    /// set from the sample rate whatever this says. Default: [`PlantParams::default`].
+    /// The plant's parameters (contact friction, tissue, ...); its plant step and mechanics step
+    /// are set from the sample rate whatever this says. Default: [`PlantParams::default`].
     pub plant: PlantParams,
 }
 
@@ -380,7 +380,7 @@ pub fn render_observed<const G: usize, const B: usize>(
 /// Copies of the plant at chosen instants of a render: an observer for [`render_observed`].
 ///
 /// The copy for an instant `t` (s) is the plant at the end of the first control frame that ends
-/// at or after `t`, so it lags `t` by less than one frame (about 1 ms); an instant after the
+/// at or after `t`, so it lags `t` by less than one control frame (about 4 ms); an instant after the
 /// render's end gets no copy.
 #[derive(Clone, Debug, Default)]
 pub struct Snapshots {
