@@ -236,6 +236,16 @@ impl Geometry {
         self.p.pharynx_lines + self.p.polar_lines
     }
 
+    /// The wall region of each grid line, glottis first: the pharyngeal lines by height above
+    /// the glottis (larynx below 18 mm, low pharynx to 33, mid pharynx to 48, oropharynx above);
+    /// the polar lines by the part of the outer wall their ray meets (hard palate up to the
+    /// posterior nasal spine, alveolar within 15 mm of the upper incisor edge, velum to the
+    /// uvula, oropharynx behind it). The lip tube's sections, after the lines, are
+    /// [`Region::Labial`].
+    pub fn regions(&self) -> &[Region] {
+        &self.region[..self.lines()]
+    }
+
     /// Number of sections of the area function (lines plus lip tube).
     pub fn sections(&self) -> usize {
         self.lines() + self.p.lip_sections

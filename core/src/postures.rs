@@ -194,6 +194,37 @@ impl Library {
     }
 }
 
+/// The vowel postures, in the library's order.
+pub const VOWELS: [&str; 12] = ["i", "e", "ɛ", "æ", "a", "ɑ", "ɔ", "o", "u", "ʊ", "ʌ", "ə"];
+
+/// The consonant postures (the constrictions of the `tongue_body`, `tongue_tip` and `lips`
+/// tiers), in the library's order.
+pub const CONSONANTS: [&str; 8] = ["k_front", "k_back", "t", "s", "sh", "l", "p", "f"];
+
+/// The glottal postures the phoneme front end uses (of [`GLOTTAL`]).
+pub const GLOTTAL_NAMES: [&str; 3] = ["modal", "voiceless", "h"];
+
+/// Every posture name the phoneme front end refers to, the one list of them: [`VOWELS`], then
+/// [`CONSONANTS`], then [`GLOTTAL_NAMES`]. The library has all of them, the articulatory ones
+/// in this order (the fitted table is written in it).
+pub const POSTURE_NAMES: [&str; 23] = concat_names(&[&VOWELS, &CONSONANTS, &GLOTTAL_NAMES]);
+
+const fn concat_names<const N: usize>(parts: &[&[&'static str]]) -> [&'static str; N] {
+    let mut out = [""; N];
+    let (mut k, mut i) = (0, 0);
+    while i < parts.len() {
+        let mut j = 0;
+        while j < parts[i].len() {
+            out[k] = parts[i][j];
+            k += 1;
+            j += 1;
+        }
+        i += 1;
+    }
+    assert!(k == N, "the parts fill the list");
+    out
+}
+
 /// Consonants that share their oral posture with another: voicing is the glottis tier's
 /// (`modal` against `voiceless`) and nasality the velum tier's, so \[b\] and \[m\] are the lips
 /// of \[p\], \[d\] and \[n\] the tip of \[t\], \[g\] and \[ŋ\] the dorsum of \[k\], \[z\] the
@@ -247,36 +278,25 @@ mod tests {
 
     #[test]
     fn library_holds_the_inventory_with_unique_names() {
-        for name in [
-            "i",
-            "e",
-            "ɛ",
-            "æ",
-            "a",
-            "ɑ",
-            "ɔ",
-            "o",
-            "u",
-            "ʊ",
-            "ʌ",
-            "ə",
-            "k_front",
-            "k_back",
-            "t",
-            "p",
-            "s",
-            "sh",
-            "f",
-            "l",
-            "modal",
-            "voiceless",
-            "h",
-        ] {
+        for name in POSTURE_NAMES {
             assert!(LIBRARY.id(name).is_some(), "missing posture {name}");
         }
         let names: heapless::Vec<&str, 64> = LIBRARY.iter().map(|p| p.name).collect();
         for (i, a) in names.iter().enumerate() {
             assert!(!names[i + 1..].contains(a), "duplicate posture {a}");
+        }
+    }
+
+    #[test]
+    fn the_articulatory_postures_are_in_the_order_of_the_names() {
+        let articulatory: heapless::Vec<&str, 64> =
+            LIBRARY.articulatory.iter().map(|p| p.name).collect();
+        assert_eq!(
+            articulatory[..],
+            POSTURE_NAMES[..VOWELS.len() + CONSONANTS.len()]
+        );
+        for (i, v) in VOWELS.iter().enumerate() {
+            assert_eq!(LIBRARY.articulatory[i].kind, PostureKind::Vowel, "{v}");
         }
     }
 

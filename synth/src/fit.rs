@@ -75,7 +75,8 @@ use std::fmt::Write as _;
 use tractus_acoustics::transfer::{Config, Search, TransferFunction};
 use tractus_core::area::{AreaFunction, MAX_SECTIONS};
 use tractus_core::articulators::ArticulatorParams;
-use tractus_core::postures::{LIBRARY, Posture, PostureKind};
+use tractus_core::postures::{LIBRARY, Posture, PostureKind, VOWELS};
+use tractus_core::speaker::Region;
 use tractus_core::{Articulator, MotorCommand, Muscle, Plant, Speaker, Tier};
 
 use cmaes::{Outcome, Settings, minimize};
@@ -122,6 +123,20 @@ pub enum Place {
 }
 
 impl Place {
+    /// The place of a wall region of [`tractus_core::geometry`]: every pharyngeal region is
+    /// the pharynx.
+    pub fn of(r: Region) -> Place {
+        match r {
+            Region::Larynx | Region::LowPharynx | Region::MidPharynx | Region::Oropharynx => {
+                Place::Pharynx
+            }
+            Region::Velum => Place::Velum,
+            Region::HardPalate => Place::HardPalate,
+            Region::Alveolar => Place::Alveolar,
+            Region::Labial => Place::Labial,
+        }
+    }
+
     /// Lower-case name for reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -447,7 +462,8 @@ pub fn specs() -> Result<Vec<Spec>> {
         channel_sets: vec![vowel_channels()],
         hint: Vec::new(),
     };
-    for name in ["i", "e", "ɛ", "æ", "a", "ɑ", "ɔ", "o", "u", "ʊ", "ʌ"] {
+    // Every vowel but ə from the table; ə after them.
+    for name in VOWELS.into_iter().filter(|&v| v != "ə") {
         let ipa = if name == "a" { "ɑ" } else { name };
         let mut g = hillenbrand_men(ipa)?;
         if name == "a" {
@@ -631,21 +647,6 @@ pub struct Rig {
     section_place: Vec<Place>,
 }
 
-fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
-    let e = [b[0] - a[0], b[1] - a[1]];
-    let len2 = e[0] * e[0] + e[1] * e[1];
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let q = [a[0] + t * e[0] - p[0], a[1] + t * e[1] - p[1]];
-    libm::sqrtf(q[0] * q[0] + q[1] * q[1])
-}
-
-/// Width of the alveolar region behind the upper incisor edge, mm (as in the geometry).
-const ALVEOLAR_MM: f32 = 15.0;
-
 impl Rig {
     /// The generic male speaker's plant, with the parameters the speech engine runs it with
     /// ([`crate::engine`]: its control frame and mechanics step at the default sample rate).
@@ -656,36 +657,11 @@ impl Rig {
         let plant = Plant::new(&speaker, params)
             .map_err(|e| Error::Internal(format!("the generic plant: {e}")))?;
         let rest = MotorCommand::rest(&speaker);
-        let sp = plant.speaker();
-        let np = plant.params().grid.pharynx_lines;
-        let t = plant.tract();
-        let wall = sp.outer_wall.points();
-        let edge = wall[0];
-        let mut section_place: Vec<Place> = (0..t.lines)
-            .map(|k| {
-                if k < np {
-                    return Place::Pharynx;
-                }
-                let p = t.outer_mm[k];
-                let mut best = (f32::MAX, 0);
-                for s in 0..wall.len() - 1 {
-                    let d = segment_distance(p, wall[s], wall[s + 1]);
-                    if d < best.0 {
-                        best = (d, s);
-                    }
-                }
-                if best.1 < sp.outer_wall_pns {
-                    if edge[0] - p[0] < ALVEOLAR_MM {
-                        Place::Alveolar
-                    } else {
-                        Place::HardPalate
-                    }
-                } else if best.1 < sp.outer_wall_uvula {
-                    Place::Velum
-                } else {
-                    Place::Pharynx
-                }
-            })
+        let mut section_place: Vec<Place> = plant
+            .geometry()
+            .regions()
+            .iter()
+            .map(|&r| Place::of(r))
             .collect();
         section_place.resize(plant.area_function().len(), Place::Labial);
         Ok(Rig {

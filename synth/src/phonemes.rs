@@ -205,32 +205,9 @@ pub const ALIASES: [(&str, &str); 10] = [
 ];
 
 /// Every posture name the front end refers to: the vowels, the consonant constrictions and
-/// the glottal settings. A posture library must have all of them (see [`missing_postures`]).
-pub const POSTURE_NAMES: [&str; 23] = [
-    "i",
-    "e",
-    "ɛ",
-    "æ",
-    "a",
-    "ɑ",
-    "ɔ",
-    "o",
-    "u",
-    "ʊ",
-    "ʌ",
-    "ə",
-    "k_front",
-    "k_back",
-    "t",
-    "s",
-    "sh",
-    "l",
-    "p",
-    "f",
-    "modal",
-    "voiceless",
-    "h",
-];
+/// the glottal settings (kept in the core beside the library). A posture library must have all
+/// of them (see [`missing_postures`]).
+pub use tractus_core::postures::POSTURE_NAMES;
 
 /// The names of [`POSTURE_NAMES`] that `lib` lacks.
 pub fn missing_postures<L: PostureNames + ?Sized>(lib: &L) -> Vec<&'static str> {
