@@ -1,0 +1,566 @@
+//! Goals of the posture fit: the channels a posture may set, the targets of vowels, stops and
+//! constrictions and their sources, and the specification of every posture of the library.
+
+use crate::error::{Error, Result};
+use tractus_core::articulators::ArticulatorParams;
+use tractus_core::postures::{Posture, PostureKind, VOWELS};
+use tractus_core::speaker::Region;
+use tractus_core::{Articulator, MotorCommand, Muscle, Tier};
+
+/// The commands' constant-rate transition toward a posture, s (Table 1 of the seed).
+pub const TRANSITION_S: f32 = 0.075;
+/// A vowel is measured this long after its transition starts, s.
+pub const VOWEL_MEASURE_S: f32 = 0.3;
+/// Settling check: the formants at this time, s, …
+pub const VOWEL_EARLY_S: f32 = 0.25;
+/// … against those at this time, s.
+pub const VOWEL_LATE_S: f32 = 0.5;
+/// Largest settling drift of F1 and F2 between [`VOWEL_EARLY_S`] and [`VOWEL_LATE_S`], SD.
+pub const MAX_DRIFT_SD: f64 = 0.5;
+/// Largest |z| of F1 and F2 that meets a vowel goal.
+pub const MAX_Z: f64 = 1.0;
+/// Smallest section a vowel may have, cm².
+pub const MIN_VOWEL_AREA_CM2: f32 = 0.25;
+/// Time a context vowel settles before the consonant starts, s.
+pub const CONTEXT_SETTLE_S: f32 = 0.3;
+/// Hold of a consonant after its transition, s (Table 1 of the seed).
+pub const CONSONANT_HOLD_S: f32 = 0.15;
+/// A constriction is checked from this long after its transition starts, s.
+pub const CONSTRICTION_FROM_S: f32 = 0.15;
+/// Deepest penetration of the tongue into a wall a stop may cause, mm.
+pub const MAX_PENETRATION_MM: f32 = 1.0;
+
+/// Hillenbrand et al. (1995), steady-state statistics by group and vowel.
+pub(super) const HILLENBRAND_CSV: &str = include_str!("../../data/vowels_hillenbrand_1995.csv");
+
+/// A region of the outer wall (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    /// The pharyngeal wall, below and behind the velum.
+    Pharynx,
+    /// The velum (soft palate).
+    Velum,
+    /// The hard palate behind the alveolar ridge.
+    HardPalate,
+    /// The alveolar ridge and the upper incisors' lingual face.
+    Alveolar,
+    /// Between the lips.
+    Labial,
+}
+
+impl Place {
+    /// The place of a wall region of [`tractus_core::geometry`]: every pharyngeal region is
+    /// the pharynx.
+    pub fn of(r: Region) -> Place {
+        match r {
+            Region::Larynx | Region::LowPharynx | Region::MidPharynx | Region::Oropharynx => {
+                Place::Pharynx
+            }
+            Region::Velum => Place::Velum,
+            Region::HardPalate => Place::HardPalate,
+            Region::Alveolar => Place::Alveolar,
+            Region::Labial => Place::Labial,
+        }
+    }
+
+    /// Lower-case name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Place::Pharynx => "pharynx",
+            Place::Velum => "velum",
+            Place::HardPalate => "hard palate",
+            Place::Alveolar => "alveolar",
+            Place::Labial => "lips",
+        }
+    }
+}
+
+/// A command channel a posture may set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Channel {
+    /// λ shift of a muscle, mm.
+    Lambda(Muscle),
+    /// An articulator coordinate, in its unit.
+    Articulator(Articulator),
+}
+
+impl Channel {
+    /// Jaw rotation, degrees.
+    pub const JAW: Channel = Channel::Articulator(Articulator::JawRotation);
+    /// Forward translation of the condyle, mm.
+    pub const JAW_TRANSLATION: Channel = Channel::Articulator(Articulator::JawTranslation);
+    /// Lip aperture, mm.
+    pub const LIP_APERTURE: Channel = Channel::Articulator(Articulator::LipAperture);
+    /// Lip protrusion, mm.
+    pub const LIP_PROTRUSION: Channel = Channel::Articulator(Articulator::LipProtrusion);
+    /// Larynx height, mm.
+    pub const LARYNX: Channel = Channel::Articulator(Articulator::Larynx);
+
+    /// Short name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Channel::Lambda(m) => m.name(),
+            Channel::Articulator(a) => match a {
+                Articulator::JawRotation => "jaw",
+                Articulator::JawTranslation => "jaw translation",
+                Articulator::LipAperture => "lip aperture",
+                Articulator::LipProtrusion => "lip protrusion",
+                Articulator::Velum => "velum",
+                Articulator::Larynx => "larynx",
+            },
+        }
+    }
+
+    pub(super) fn unit(self) -> &'static str {
+        match self {
+            Channel::Articulator(Articulator::JawRotation) => "°",
+            Channel::Articulator(Articulator::Velum) => " cm²",
+            _ => " mm",
+        }
+    }
+
+    /// The value `p` sets on this channel.
+    pub fn get(self, p: &Posture) -> Option<f32> {
+        match self {
+            Channel::Lambda(m) => p.delta_lambda_mm[m.index()],
+            Channel::Articulator(a) => p.articulator(a),
+        }
+    }
+
+    pub(super) fn set(self, p: &mut Posture, v: f32) {
+        match self {
+            Channel::Lambda(m) => p.delta_lambda_mm[m.index()] = Some(v),
+            Channel::Articulator(a) => p.set_articulator(a, Some(v)),
+        }
+    }
+
+    /// Effort per unit of |value − rest| (see the module doc).
+    pub(super) fn effort_weight(self) -> f64 {
+        match self {
+            Channel::Articulator(Articulator::JawRotation) => 5e-3,
+            Channel::Articulator(Articulator::LipAperture) => 1.5e-3,
+            Channel::Lambda(_) | Channel::Articulator(_) => 3e-3,
+        }
+    }
+
+    pub(super) fn rest(self, rest: &MotorCommand) -> f32 {
+        match self {
+            Channel::Lambda(m) => rest.delta_lambda_mm[m.index()],
+            Channel::Articulator(a) => rest[a],
+        }
+    }
+}
+
+/// A channel the fit may move, within `[lo, hi]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Free {
+    /// Which channel.
+    pub channel: Channel,
+    /// Lowest value.
+    pub lo: f32,
+    /// Highest value.
+    pub hi: f32,
+}
+
+/// Formant targets of a vowel, Hz.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VowelGoal {
+    /// F1..F3 means.
+    pub mean_hz: [f64; 3],
+    /// Their standard deviations.
+    pub sd_hz: [f64; 3],
+    /// Where the numbers come from.
+    pub source: String,
+}
+
+/// A closure of the tract.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosureGoal {
+    /// Where a section must close.
+    pub places: &'static [Place],
+    /// Where else the closure may extend.
+    pub spans: &'static [Place],
+    /// The vowels it must close from.
+    pub contexts: &'static [&'static str],
+    /// Latest closure after the transition starts, s.
+    pub max_time_s: f32,
+    /// Closure time the objective aims at (a margin beyond the wall), s.
+    pub preferred_time_s: f32,
+}
+
+/// An open constriction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstrictionGoal {
+    /// Range of the narrowest area, cm².
+    pub area_cm2: [f32; 2],
+    /// Range of its distance behind the lip opening, cm, if constrained.
+    pub behind_lips_cm: Option<[f32; 2]>,
+    /// Places allowed for it (empty: any).
+    pub places: &'static [Place],
+    /// The vowel it is made from.
+    pub context: &'static str,
+    /// Whether the constriction is the lips' (else the narrowest grid line).
+    pub at_lips: bool,
+}
+
+/// What a posture must achieve.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Goal {
+    /// Formants.
+    Vowel(VowelGoal),
+    /// A closure.
+    Closure(ClosureGoal),
+    /// A narrow opening.
+    Constriction(ConstrictionGoal),
+}
+
+/// One posture to fit: its goal and the channels it may set (sets tried in order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spec {
+    /// Posture name.
+    pub name: &'static str,
+    /// Its kind.
+    pub kind: PostureKind,
+    /// Its goal.
+    pub goal: Goal,
+    /// Candidate channel sets, simplest first.
+    pub channel_sets: Vec<Vec<Free>>,
+    /// A known command that meets the goal from rest on the plant (found with `tractus
+    /// posture`), searched from as well: the channels of a set it names start at its values,
+    /// the others at rest. Empty when there is none.
+    pub hint: Vec<(Channel, f32)>,
+}
+
+/// A muscle's λ shift over the plant's whole command range: negative recruits the muscle, positive
+/// relaxes it further (its threshold above its length, so that being stretched by the others
+/// does not recruit it: a reciprocal command).
+pub(super) fn lam(m: Muscle) -> Free {
+    let r = m.lambda_range_mm();
+    Free {
+        channel: Channel::Lambda(m),
+        lo: -r,
+        hi: r,
+    }
+}
+
+pub(super) fn free(channel: Channel, lo: f32, hi: f32) -> Free {
+    Free { channel, lo, hi }
+}
+
+/// An articulator channel over the plant's whole command range ([`ArticulatorParams`]).
+pub(super) fn whole(channel: Channel) -> Free {
+    let r = ArticulatorParams::default();
+    let [lo, hi] = match channel {
+        Channel::Lambda(m) => return lam(m),
+        Channel::Articulator(a) => r.range(a),
+    };
+    free(channel, lo, hi)
+}
+
+/// The men's F1–F3 means and SDs of one vowel (IPA) in the Hillenbrand table.
+pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
+    let path = "synth/data/vowels_hillenbrand_1995.csv";
+    let mut lines = HILLENBRAND_CSV.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| Error::Parse {
+                path: path.into(),
+                line: 1,
+                message: format!("no column {name:?}"),
+            })
+    };
+    let (g, v) = (col("group")?, col("vowel_ipa")?);
+    let cols = [
+        (col("F1_mean")?, col("F1_sd")?),
+        (col("F2_mean")?, col("F2_sd")?),
+        (col("F3_mean")?, col("F3_sd")?),
+    ];
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.get(g) != Some(&"men") || f.get(v) != Some(&ipa) {
+            continue;
+        }
+        let num = |k: usize| -> Result<f64> {
+            f.get(k)
+                .and_then(|s| s.trim().parse::<f64>().ok())
+                .filter(|x| x.is_finite() && *x > 0.0)
+                .ok_or_else(|| Error::Parse {
+                    path: path.into(),
+                    line: i + 2,
+                    message: format!("column {} is not a positive number", header[k]),
+                })
+        };
+        let mut mean_hz = [0.0; 3];
+        let mut sd_hz = [0.0; 3];
+        for (k, (m, s)) in cols.iter().enumerate() {
+            mean_hz[k] = num(*m)?;
+            sd_hz[k] = num(*s)?;
+        }
+        return Ok(VowelGoal {
+            mean_hz,
+            sd_hz,
+            source: format!("Hillenbrand et al. 1995, men, {ipa}"),
+        });
+    }
+    Err(Error::Internal(format!(
+        "{path}: no row for the men's {ipa:?}"
+    )))
+}
+
+/// The vowel channels: every muscle, the jaw, the lips' protrusion and the larynx over the
+/// plant's command ranges, the lip aperture from 2 mm (a vowel's lips stay apart) to 25 mm.
+pub(super) fn vowel_channels() -> Vec<Free> {
+    let r = ArticulatorParams::default();
+    let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
+    v.push(whole(Channel::JAW));
+    v.push(free(
+        Channel::LIP_APERTURE,
+        2.0,
+        25.0_f32.min(r.lip_aperture_mm[1]),
+    ));
+    v.push(whole(Channel::LIP_PROTRUSION));
+    v.push(whole(Channel::LARYNX));
+    v
+}
+
+/// Tongue-tip channel sets: the tip muscles, then with GGP, then with the jaw, then the whole
+/// tongue with the jaw's rotation and translation and the larynx (the tip's place depends on
+/// the body under it: an apical stop or channel is braced by the other muscles, some relaxed
+/// beyond rest so that the stretch does not recruit them); `extra` is in every set.
+pub(super) fn tip_channels(extra: &[Free]) -> Vec<Vec<Free>> {
+    let tip = [lam(Muscle::Gga), lam(Muscle::Sl), lam(Muscle::Il)];
+    let mut a: Vec<Free> = tip.to_vec();
+    a.extend_from_slice(extra);
+    let mut b = vec![lam(Muscle::Ggp)];
+    b.extend_from_slice(&a);
+    let mut c = b.clone();
+    c.push(whole(Channel::JAW));
+    let mut d: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
+    d.extend_from_slice(extra);
+    d.push(whole(Channel::JAW));
+    d.push(whole(Channel::JAW_TRANSLATION));
+    d.push(whole(Channel::LARYNX));
+    vec![a, b, c, d]
+}
+
+/// Dorsal stop channel sets, after the seed's \[k\] (Perrier et al. 2003, §3.1): GGP and STY
+/// recruited (λ below rest) and the other tongue muscles not recruited (λ at or above rest, so
+/// that the vowel's activation is withdrawn); then with the jaw and the larynx (the hyoid rises
+/// with the dorsum).
+pub(super) fn dorsal_channels() -> Vec<Vec<Free>> {
+    let mut a = Vec::new();
+    for m in Muscle::ALL {
+        let r = m.lambda_range_mm();
+        a.push(match m {
+            Muscle::Ggp | Muscle::Sty => free(Channel::Lambda(m), -r, 0.0),
+            _ => free(Channel::Lambda(m), 0.0, r),
+        });
+    }
+    let mut b = a.clone();
+    b.push(whole(Channel::JAW));
+    b.push(whole(Channel::LARYNX));
+    vec![a, b]
+}
+
+/// A hint as channel–value pairs: `(muscle, Δλ mm)` for the muscles named, then the jaw's
+/// rotation (°) and translation (mm) and the larynx height (mm).
+pub(super) fn hint(lambda: &[(Muscle, f32)], jaw: [f32; 2], larynx: f32) -> Vec<(Channel, f32)> {
+    let mut h: Vec<(Channel, f32)> = lambda
+        .iter()
+        .map(|&(m, v)| (Channel::Lambda(m), v))
+        .collect();
+    h.push((Channel::JAW, jaw[0]));
+    h.push((Channel::JAW_TRANSLATION, jaw[1]));
+    h.push((Channel::LARYNX, larynx));
+    h
+}
+
+/// Every posture of the table with its goal, in table order.
+pub fn specs() -> Result<Vec<Spec>> {
+    let mut out = Vec::new();
+    let vowel = |name: &'static str, goal: VowelGoal| Spec {
+        name,
+        kind: PostureKind::Vowel,
+        goal: Goal::Vowel(goal),
+        channel_sets: vec![vowel_channels()],
+        hint: Vec::new(),
+    };
+    // Every vowel but ə from the table; ə after them.
+    for name in VOWELS.into_iter().filter(|&v| v != "ə") {
+        let ipa = if name == "a" { "ɑ" } else { name };
+        let mut g = hillenbrand_men(ipa)?;
+        if name == "a" {
+            g.source = "Hillenbrand et al. 1995, men, ɑ (no row for a)".into();
+        }
+        out.push(vowel(name, g));
+    }
+    let uh = hillenbrand_men("ʌ")?;
+    out.push(vowel(
+        "ə",
+        VowelGoal {
+            mean_hz: [500.0, 1500.0, 2500.0],
+            sd_hz: uh.sd_hz,
+            source: "uniform tube, with the SDs of ʌ (Hillenbrand et al. 1995, men)".into(),
+        },
+    ));
+    use Muscle::{Gga, Ggp, Hyo, Il, Sl, Sty, Ver};
+    let body = |name, places, spans, contexts, hint| Spec {
+        name,
+        kind: PostureKind::Consonant(Tier::TongueBody),
+        goal: Goal::Closure(ClosureGoal {
+            places,
+            spans,
+            contexts,
+            max_time_s: 0.1,
+            preferred_time_s: 0.075,
+        }),
+        channel_sets: dorsal_channels(),
+        hint,
+    };
+    out.push(body(
+        "k_front",
+        &[Place::HardPalate],
+        &[Place::Velum],
+        &["i"],
+        hint(&[(Ggp, -11.0), (Sty, -10.0)], [-2.0, 1.0], 11.0),
+    ));
+    out.push(body(
+        "k_back",
+        &[Place::Velum],
+        &[Place::HardPalate],
+        &["a", "u"],
+        hint(
+            &[
+                (Ggp, -3.0),
+                (Sty, -20.0),
+                (Gga, 10.0),
+                (Hyo, 10.0),
+                (Sl, 10.0),
+                (Il, 10.0),
+                (Ver, 5.0),
+            ],
+            [-2.0, 0.0],
+            14.0,
+        ),
+    ));
+    out.push(Spec {
+        name: "t",
+        kind: PostureKind::Consonant(Tier::TongueTip),
+        goal: Goal::Closure(ClosureGoal {
+            places: &[Place::Alveolar],
+            spans: &[Place::HardPalate],
+            contexts: &["a"],
+            max_time_s: 0.075,
+            preferred_time_s: 0.06,
+        }),
+        channel_sets: tip_channels(&[]),
+        hint: hint(
+            &[
+                (Sl, -20.0),
+                (Ver, -3.0),
+                (Gga, 20.0),
+                (Sty, 15.0),
+                (Il, 15.0),
+            ],
+            [-3.0, 0.0],
+            8.0,
+        ),
+    });
+    let tip = |name, area_cm2, behind_lips_cm, places, extra: &[Free], hint| Spec {
+        name,
+        kind: PostureKind::Consonant(Tier::TongueTip),
+        goal: Goal::Constriction(ConstrictionGoal {
+            area_cm2,
+            behind_lips_cm,
+            places,
+            context: "a",
+            at_lips: false,
+        }),
+        channel_sets: tip_channels(extra),
+        hint,
+    };
+    out.push(tip(
+        "s",
+        [0.05, 0.15],
+        Some([1.5, 2.5]),
+        &[],
+        &[],
+        hint(
+            &[
+                (Ggp, -15.2),
+                (Gga, -14.6),
+                (Hyo, 14.9),
+                (Sty, 10.8),
+                (Ver, -6.4),
+                (Sl, -14.9),
+                (Il, 14.6),
+            ],
+            [-2.1, 4.5],
+            6.9,
+        ),
+    ));
+    out.push(tip(
+        "sh",
+        [0.1, 0.3],
+        Some([2.5, 4.0]),
+        &[],
+        &[
+            free(Channel::LIP_PROTRUSION, 3.0, 8.0),
+            free(Channel::LIP_APERTURE, 4.0, 10.0),
+        ],
+        hint(
+            &[
+                (Ggp, -6.6),
+                (Gga, 15.3),
+                (Hyo, 3.6),
+                (Sty, 18.4),
+                (Ver, 5.5),
+                (Sl, 12.1),
+                (Il, 15.8),
+            ],
+            [-2.3, 5.8],
+            3.7,
+        ),
+    ));
+    out.push(tip(
+        "l",
+        [0.2, 0.4],
+        None,
+        &[Place::Alveolar],
+        &[],
+        Vec::new(),
+    ));
+    // A bilateral closure from an open vowel takes the lips most of the 75 ms transition (the
+    // command crosses zero aperture about 55 ms in); a stop aims beyond it, so closing within
+    // 100 ms, as the dorsal stops, is the goal.
+    out.push(Spec {
+        name: "p",
+        kind: PostureKind::Consonant(Tier::Lips),
+        goal: Goal::Closure(ClosureGoal {
+            places: &[Place::Labial],
+            spans: &[],
+            contexts: &["a"],
+            max_time_s: 0.1,
+            preferred_time_s: 0.075,
+        }),
+        channel_sets: vec![vec![free(Channel::LIP_APERTURE, -10.0, 0.0)]],
+        hint: Vec::new(),
+    });
+    out.push(Spec {
+        name: "f",
+        kind: PostureKind::Consonant(Tier::Lips),
+        goal: Goal::Constriction(ConstrictionGoal {
+            area_cm2: [0.1, 0.2],
+            behind_lips_cm: None,
+            places: &[Place::Labial],
+            context: "a",
+            at_lips: true,
+        }),
+        channel_sets: vec![vec![free(Channel::LIP_APERTURE, 0.0, 8.0)]],
+        hint: Vec::new(),
+    });
+    Ok(out)
+}

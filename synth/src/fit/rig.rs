@@ -1,0 +1,260 @@
+//! The rig: the generic plant the postures are fitted on, the runs from rest or from a context
+//! vowel, and what they observe.
+
+use super::*;
+use crate::engine::EngineSettings;
+use crate::error::{Error, Result};
+use tractus_core::area::{AreaFunction, MAX_SECTIONS};
+use tractus_core::postures::Posture;
+use tractus_core::{Articulator, MotorCommand, Plant, Speaker};
+
+/// The generic male plant at rest, on which postures are fitted and checked.
+#[derive(Clone, Debug)]
+pub struct Rig {
+    plant: Plant,
+    rest: MotorCommand,
+    section_place: Vec<Place>,
+}
+
+impl Rig {
+    /// The generic male speaker's plant, with the parameters the speech engine runs it with
+    /// ([`crate::engine`]: its control frame and mechanics step at the default sample rate).
+    pub fn new() -> Result<Rig> {
+        let speaker = Speaker::generic_male();
+        let synth = EngineSettings::default().synthesizer()?;
+        let params = *synth.plant().params();
+        let plant = Plant::new(&speaker, params)
+            .map_err(|e| Error::Internal(format!("the generic plant: {e}")))?;
+        let rest = MotorCommand::rest(&speaker);
+        let mut section_place: Vec<Place> = plant
+            .geometry()
+            .regions()
+            .iter()
+            .map(|&r| Place::of(r))
+            .collect();
+        section_place.resize(plant.area_function().len(), Place::Labial);
+        Ok(Rig {
+            plant,
+            rest,
+            section_place,
+        })
+    }
+
+    /// The control frame, s.
+    pub fn frame_s(&self) -> f32 {
+        self.plant.params().frame_s
+    }
+
+    /// The rest command.
+    pub fn rest(&self) -> &MotorCommand {
+        &self.rest
+    }
+
+    /// The wall place of each section of the area function, glottis first (the lip tube's
+    /// sections are [`Place::Labial`]).
+    pub fn section_places(&self) -> &[Place] {
+        &self.section_place
+    }
+
+    fn frames(&self, t_s: f32) -> usize {
+        (t_s / self.plant.params().frame_s).round() as usize
+    }
+
+    /// Runs from rest toward `target` (a 75 ms constant-rate shift, then held) and takes the
+    /// area function at 0.25, 0.3 and 0.5 s.
+    pub fn run_vowel(&self, target: &MotorCommand) -> VowelRun {
+        let mut plant = self.plant.clone();
+        let dt = plant.params().frame_s;
+        let at = [
+            self.frames(VOWEL_EARLY_S),
+            self.frames(VOWEL_MEASURE_S),
+            self.frames(VOWEL_LATE_S),
+        ];
+        let mut snaps = [Snapshot {
+            area: *plant.area_function(),
+            contact: false,
+        }; 3];
+        for k in 1..=at[2] {
+            plant.step(&ramp(&self.rest, target, k as f32 * dt / TRANSITION_S));
+            for (s, &f) in snaps.iter_mut().zip(&at) {
+                if k == f {
+                    *s = Snapshot {
+                        area: *plant.area_function(),
+                        contact: plant.tongue_wall_contact(),
+                    };
+                }
+            }
+        }
+        VowelRun {
+            early: snaps[0],
+            measure: snaps[1],
+            late: snaps[2],
+            fault: plant.fault().is_some() || plant.silenced(),
+        }
+    }
+
+    /// The plant after [`CONTEXT_SETTLE_S`] from rest toward the vowel command `vowel`.
+    pub fn settle(&self, vowel: &MotorCommand) -> Plant {
+        let mut plant = self.plant.clone();
+        let dt = plant.params().frame_s;
+        for k in 1..=self.frames(CONTEXT_SETTLE_S) {
+            plant.step(&ramp(&self.rest, vowel, k as f32 * dt / TRANSITION_S));
+        }
+        plant
+    }
+
+    /// From `settled` (holding `from`), a 75 ms shift to `to` and a 150 ms hold, observed
+    /// every frame.
+    pub fn run_consonant(
+        &self,
+        settled: &Plant,
+        from: &MotorCommand,
+        to: &MotorCommand,
+    ) -> ConsonantRun {
+        let mut plant = settled.clone();
+        let dt = plant.params().frame_s;
+        let n = self.frames(TRANSITION_S + CONSONANT_HOLD_S);
+        let mut frames = Vec::with_capacity(n);
+        for k in 1..=n {
+            plant.step(&ramp(from, to, k as f32 * dt / TRANSITION_S));
+            frames.push(self.observe(&plant, k as f32 * dt));
+        }
+        ConsonantRun {
+            frames,
+            fault: plant.fault().is_some() || plant.silenced(),
+        }
+    }
+
+    fn observe(&self, plant: &Plant, t_s: f32) -> Obs {
+        let af = plant.area_function();
+        let n = af.len().min(MAX_SECTIONS);
+        let mut area_cm2 = [0.0; MAX_SECTIONS];
+        let mut behind = [0.0; MAX_SECTIONS];
+        area_cm2[..n].copy_from_slice(&af.areas_cm2()[..n]);
+        behind[..n].copy_from_slice(&behind_lips_cm(af)[..n]);
+        Obs {
+            t_s,
+            area_cm2,
+            behind_lips_cm: behind,
+            sections: n,
+            penetration_mm: plant.max_penetration_mm(),
+            force_n: plant.contact_force_n(),
+        }
+    }
+}
+
+/// Distance from the lip opening to the centre of each section, cm.
+pub(super) fn behind_lips_cm(af: &AreaFunction) -> Vec<f32> {
+    let l = af.lengths_cm();
+    let mut out = vec![0.0; l.len()];
+    let mut acc = 0.0;
+    for i in (0..l.len()).rev() {
+        out[i] = acc + 0.5 * l[i];
+        acc += l[i];
+    }
+    out
+}
+
+/// `base` with the channels `p` sets.
+pub fn command(base: &MotorCommand, p: &Posture) -> MotorCommand {
+    let mut c = *base;
+    for (o, v) in c.delta_lambda_mm.iter_mut().zip(&p.delta_lambda_mm) {
+        if let Some(v) = v {
+            *o = *v;
+        }
+    }
+    for a in Articulator::ALL {
+        if let Some(v) = p.articulator(a) {
+            c[a] = v;
+        }
+    }
+    c
+}
+
+/// The constant-rate shift from `from` to `to`, a fraction `frac` of the way (held at `to`
+/// from `frac` = 1 on), as the controller's level 1 moves every channel.
+pub fn ramp(from: &MotorCommand, to: &MotorCommand, frac: f32) -> MotorCommand {
+    if frac >= 1.0 {
+        return *to;
+    }
+    let f = frac.max(0.0);
+    let l = |a: f32, b: f32| a + (b - a) * f;
+    let mut c = *to;
+    for (o, (a, b)) in c
+        .delta_lambda_mm
+        .iter_mut()
+        .zip(from.delta_lambda_mm.iter().zip(&to.delta_lambda_mm))
+    {
+        *o = l(*a, *b);
+    }
+    for a in Articulator::ALL {
+        c[a] = l(from[a], to[a]);
+    }
+    c
+}
+
+/// The tract at one moment of a vowel run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Snapshot {
+    /// The area function.
+    pub area: AreaFunction,
+    /// Whether the tongue touched a wall.
+    pub contact: bool,
+}
+
+/// A vowel run: the tract at 0.25, 0.3 and 0.5 s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VowelRun {
+    /// At [`VOWEL_EARLY_S`].
+    pub early: Snapshot,
+    /// At [`VOWEL_MEASURE_S`].
+    pub measure: Snapshot,
+    /// At [`VOWEL_LATE_S`].
+    pub late: Snapshot,
+    /// Whether the plant's guard tripped.
+    pub fault: bool,
+}
+
+/// One frame of a consonant run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Obs {
+    /// Time since the consonant's transition started, s.
+    pub t_s: f32,
+    /// Area of each section, glottis first, cm² (the first `sections`).
+    pub area_cm2: [f32; MAX_SECTIONS],
+    /// Distance of each section's centre behind the lip opening, cm.
+    pub behind_lips_cm: [f32; MAX_SECTIONS],
+    /// Number of sections.
+    pub sections: usize,
+    /// Deepest penetration in the frame, mm.
+    pub penetration_mm: f32,
+    /// Total tongue contact force, N.
+    pub force_n: f32,
+}
+
+impl Obs {
+    /// The section areas, cm².
+    pub fn areas(&self) -> &[f32] {
+        &self.area_cm2[..self.sections]
+    }
+
+    /// Index of the narrowest section (the first of equals).
+    pub fn narrowest(&self) -> usize {
+        let a = self.areas();
+        (1..a.len()).fold(0, |k, j| if a[j] < a[k] { j } else { k })
+    }
+
+    /// Whether any section is closed.
+    pub fn closed(&self) -> bool {
+        self.areas().contains(&0.0)
+    }
+}
+
+/// A consonant run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConsonantRun {
+    /// Every frame.
+    pub frames: Vec<Obs>,
+    /// Whether the plant's guard tripped.
+    pub fault: bool,
+}
