@@ -410,6 +410,8 @@ impl FibreScratch {
 /// insertion.
 #[derive(Clone, Debug)]
 pub struct Fibres {
+    /// Number of fibres, at most [`MAX_FIBRES`]; the loops over them run to
+    /// `count.min(MAX_FIBRES)`, which tells the compiler so and drops the index checks.
     count: usize,
     muscle: [Muscle; MAX_FIBRES],
     anchor: [Anchor; MAX_FIBRES],
@@ -551,7 +553,7 @@ impl Fibres {
     /// λ of each muscle's longest fibre under the shifts `delta_mm`, mm.
     pub fn longest_lambda_mm(&self, delta_mm: &PerMuscle<f32>) -> PerMuscle<f32> {
         let mut out = [0.0; MUSCLES];
-        for k in 0..self.count {
+        for k in 0..self.count.min(MAX_FIBRES) {
             let m = self.muscle[k].index();
             if self.ratio[k] >= 1.0 - 1e-6 {
                 out[m] = self.lambda_mm(k, delta_mm[m]);
@@ -564,8 +566,8 @@ impl Fibres {
     #[inline]
     pub fn muscle_force_n(&self, st: &FibreState) -> PerMuscle<f32> {
         let mut out = [0.0; MUSCLES];
-        for k in 0..self.count {
-            out[self.muscle[k].index()] += st.force_n[k];
+        for (m, f) in self.muscle[..self.count].iter().zip(&st.force_n) {
+            out[m.index()] += f;
         }
         out
     }
@@ -599,7 +601,7 @@ impl Fibres {
         kd: &mut [f32; NODES],
     ) {
         let lar = art.larynx_motion();
-        for k in 0..self.count {
+        for k in 0..self.count.min(MAX_FIBRES) {
             let [p0, np] = self.point_span[k].map(usize::from);
             let pts = &self.points[p0..p0 + np];
             let [n0, nn] = self.node_span[k].map(usize::from);
@@ -715,7 +717,7 @@ impl Fibres {
     ) {
         let dt = step.dt_s;
         let dia = &step.diagonal;
-        for k in 0..self.count {
+        for k in 0..self.count.min(MAX_FIBRES) {
             let [n0, nn] = self.node_span[k].map(usize::from);
             let ch = &self.nodes[n0..n0 + nn];
             let fg = &scratch.geom[k];
