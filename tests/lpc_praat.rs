@@ -3,7 +3,7 @@
 //! A vowel-like signal with known formants (an impulse train through a −6 dB/octave source
 //! slope and five two-pole resonators: a known all-pole filter) is written as a 44.1 kHz WAV and
 //! measured twice: by `tractus_acoustics::lpc` and by Praat's Burg method through
-//! `../shared/tools/praat/measure_vowel.sh -c 5000`. Both must find the resonances.
+//! `scripts/praat-formants.sh -c 5000`. Both must find the resonances.
 //!
 //! `cargo test --test lpc_praat -- --nocapture` prints the numbers.
 

@@ -116,13 +116,9 @@ struct Hillenbrand {
     f2: (f64, f64),
 }
 
-/// Men's means and SDs from ../shared/data/vowels_hillenbrand_1995.csv (the `ɑ` row for [a]).
+/// Men's means and SDs from synth/data/vowels_hillenbrand_1995.csv (the `ɑ` row for [a]).
 fn hillenbrand(ipa: &str) -> Hillenbrand {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/vowels_hillenbrand_1995.csv"
-    );
-    let text = std::fs::read_to_string(path).unwrap();
+    let text = include_str!("../synth/data/vowels_hillenbrand_1995.csv");
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();

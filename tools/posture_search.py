@@ -8,7 +8,7 @@ protrusion, and prints the best command found as a `tractus posture` command lin
 reached. Targets:
 
   vowel:IPA   F1 and F2 inside Hillenbrand et al. (1995) men's mean +- 1.5 SD
-              (../shared/data/vowels_hillenbrand_1995.csv), with lips spread, open or rounded
+              (synth/data/vowels_hillenbrand_1995.csv), with lips spread, open or rounded
               as the vowel is, and the narrowest section where the vowel has its constriction;
               a small cost on every activation prefers the least effortful posture
   back-k      closure on the soft palate by GGP and STY alone (the other muscles may relax,
@@ -36,7 +36,7 @@ import numpy as np
 from scipy.optimize import differential_evolution
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-DATA = os.path.join(ROOT, "..", "shared", "data")
+DATA = os.path.join(ROOT, "synth", "data")
 MUSCLES = ["GGP", "GGA", "HYO", "STY", "VER", "SL", "IL"]
 RANGE = {m: (-20.0, 20.0) for m in MUSCLES}
 RANGE["VER"] = (-10.0, 10.0)

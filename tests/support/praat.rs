@@ -1,10 +1,11 @@
 //! Praat as an independent formant and F0 meter for tests.
 //!
-//! Runs `../shared/tools/praat/measure_vowel.sh` (relative to the repository root; CI keeps
-//! `../shared` beside the clone), which prints `F1=.. F2=.. F3=.. F0=..` in Hz (`nan` when
-//! undefined) for the middle half of the voiced part of a WAV file, by Praat's Burg method.
+//! Runs the repository's `scripts/praat-formants.sh -c CEILING WAV`, which prints `F1=.. F2=..
+//! F3=.. F0=..` in Hz (`nan` when undefined) for the middle half of the voiced part of a WAV file:
+//! the medians of Praat's Burg formants and the mean of its autocorrelation pitch
+//! (`scripts/praat/formants.praat` names the settings).
 //!
-//! When Praat or the script is missing, [`measure_vowel`] returns `None` and the caller skips its
+//! When Praat is missing, [`measure_vowel`] returns `None` and the caller skips its
 //! check, unless `TRACTUS_REQUIRE_PRAAT=1` is set (CI sets it): then it panics, so that a CI
 //! machine without Praat fails instead of passing silently.
 //!
@@ -14,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The measuring script, relative to the repository root.
-pub const SCRIPT: &str = "../shared/tools/praat/measure_vowel.sh";
+pub const SCRIPT: &str = "scripts/praat-formants.sh";
 
 fn required() -> bool {
     std::env::var("TRACTUS_REQUIRE_PRAAT").is_ok_and(|v| v == "1")

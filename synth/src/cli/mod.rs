@@ -1,5 +1,6 @@
-//! The subcommands of the `tractus` command line, one module each. `main.rs` only parses the
-//! arguments, dispatches, and turns an [`Error`](crate::Error) into its message and exit code.
+//! The subcommands of the `tractus` command line, one module each. The binary (the root
+//! package's `src/main.rs`) only parses the arguments, dispatches, and turns an
+//! [`Error`](crate::Error) into its message and exit code.
 
 pub mod fit_postures;
 pub mod formants;

@@ -18,8 +18,8 @@ use std::path::PathBuf;
 
 /// What a build without the `audio` feature says to `play` and `live`.
 pub const NO_AUDIO: &str = "this tractus was built without real-time audio: rebuild it with \
-    the `audio` feature (`cargo install --path synth --features audio`, or `cargo run --release \
-    -p tractus-synth --features audio -- play ...`); on Linux that needs ALSA's development \
+    the `audio` feature (`cargo install --path . --features audio`, or `cargo run --release \
+    --features audio -- play ...`); on Linux that needs ALSA's development \
     files (Debian and Ubuntu: `apt-get install libasound2-dev pkg-config`)";
 
 /// The sound device options of `play` and `live`.

@@ -1,8 +1,8 @@
 //! `tractus formants` as a user runs it: output format, physics of a known tube, and bad input
 //! (a message naming the file and row, exit code 2, never a panic).
 //!
-//! These tests live in `tractus-synth` because Cargo gives `CARGO_BIN_EXE_tractus` only to the
-//! integration tests of the package that owns the binary.
+//! These tests live in the root package, which owns the `tractus` binary: Cargo gives
+//! `CARGO_BIN_EXE_tractus` only to the integration tests of the package that owns it.
 
 #[path = "support/cli.rs"]
 mod cli;

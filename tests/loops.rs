@@ -7,7 +7,7 @@
 
 #[path = "support/cli.rs"]
 mod cli;
-#[path = "support/svg.rs"]
+#[path = "../synth/tests/support/svg.rs"]
 mod svg;
 
 use std::sync::OnceLock;

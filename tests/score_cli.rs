@@ -4,7 +4,7 @@
 
 #[path = "support/cli.rs"]
 mod cli;
-#[path = "support/postures.rs"]
+#[path = "../synth/tests/support/postures.rs"]
 mod postures;
 
 use cli::{Scratch, assert_refused, tractus, write};

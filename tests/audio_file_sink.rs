@@ -161,7 +161,7 @@ fn i16_mono_samples_are_the_offline_rendering_in_16_bits() {
 fn tractus_play_puts_the_score_on_the_device() {
     let dir = scratch_dir("play");
     let sink = dir.join("out.raw");
-    let score_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scores/aka.json");
+    let score_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scores/aka.json");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_tractus"))
         .arg("play")
         .arg(&score_path)

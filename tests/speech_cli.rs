@@ -81,7 +81,7 @@ fn a_printed_score_renders_to_the_same_speech_and_output_is_deterministic() {
 #[test]
 fn every_example_score_renders() {
     let dir = scratch_dir("render-examples");
-    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scores");
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scores");
     let mut n = 0;
     for entry in std::fs::read_dir(&examples).unwrap() {
         let path = entry.unwrap().path();
