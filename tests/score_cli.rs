@@ -53,17 +53,17 @@ fn prints_the_front_end_score_of_aka_as_json() {
     ] {
         assert!(names.contains(&t), "tier {t} in {names:?}");
     }
-    // Table 1: [k] from rest + 200 ms, reached after 75 ms, held 150 ms.
+    // Klatt's (1979) durations: [aka] lasts 0.45 to 0.7 s, its [k] approached over 50 ms and
+    // held inside the utterance.
     let k = tiers["tongue_body"].as_array().unwrap();
     assert_eq!(k.len(), 1);
     assert_eq!(k[0]["target"], "k_back");
-    assert!((f(&k[0]["start_s"]) - 0.25).abs() < ATOL_S);
-    assert!((f(&k[0]["end_s"]) - (0.25 + 0.075 + 0.15)).abs() < ATOL_S);
-    assert!((f(&k[0]["transition_s"]) - 0.075).abs() < ATOL_S);
+    assert!((f(&k[0]["transition_s"]) - 0.05).abs() < ATOL_S);
     let vowels = tiers["vowel"].as_array().unwrap();
     assert!(vowels.iter().all(|g| g["target"] == "a"));
     let end = f(&vowels.last().unwrap()["end_s"]);
-    assert!((end - 0.75).abs() < ATOL_S, "{end}");
+    assert!((0.45..=0.7).contains(&end), "{end}");
+    assert!(f(&k[0]["start_s"]) > 0.05 && f(&k[0]["end_s"]) < end);
     let f0: Vec<f64> = v["f0_hz"]
         .as_array()
         .unwrap()
@@ -83,6 +83,36 @@ fn prints_the_front_end_score_of_aka_as_json() {
     // It is the front end's score.
     let parsed = parse_json(&text, Path::new("stdout.json"), NAMES).unwrap();
     assert_eq!(parsed, phonemes::score("aka", NAMES).unwrap());
+}
+
+#[test]
+fn tempo_multiplies_every_time_of_the_score() {
+    let times = |args: &[&str]| -> Vec<f64> {
+        let v: Value = serde_json::from_str(&ok(args)).unwrap();
+        let mut t = Vec::new();
+        for (_, gestures) in v["tiers"].as_object().unwrap() {
+            for g in gestures.as_array().unwrap() {
+                t.extend(["start_s", "end_s", "transition_s"].map(|k| f(&g[k])));
+            }
+        }
+        t
+    };
+    let one = times(&["score", "h ə l o"]);
+    for (tempo, factor) in [("0.5", 0.5), ("2", 2.0)] {
+        let scaled = times(&["score", "--tempo", tempo, "h ə l o"]);
+        assert_eq!(one.len(), scaled.len());
+        for (a, b) in one.iter().zip(&scaled) {
+            assert!((b - factor * a).abs() < 2e-6, "--tempo {tempo}: {a} -> {b}");
+        }
+    }
+    assert_refused(
+        &["score", "--tempo", "0.1", "aka"],
+        &["--tempo 0.1", "0.25 to 4"],
+    );
+    let wav = std::env::temp_dir().join(format!("tractus-tempo-{}.wav", std::process::id()));
+    let wav = wav.to_str().unwrap();
+    assert_refused(&["say", "--tempo", "nan", "aka", "-o", wav], &["--tempo"]);
+    assert!(!Path::new(wav).exists(), "no output for a refused tempo");
 }
 
 #[test]

@@ -5,18 +5,35 @@
 //! 1992) on the tiers of VocalTractLab's gestural scores (Birkholz 2007): vowels on the `vowel`
 //! tier, which carries the whole tract; consonants as a constriction on `lips`, `tongue_tip` or
 //! `tongue_body` that takes over from the vowel underneath, plus `velum` and `glottis`
-//! gestures for nasality and voicing. Timing follows Table 1 of Perrier, Payan et al., *On loops
-//! and articulatory biomechanics* — vowel hold 200 ms, transitions 75 ms, consonant hold 150 ms,
-//! symmetrical toward and from the consonant ([`Timing::TABLE_1`]) — and, like that study,
-//! uses a front \[k\] beside front vowels and a back \[k\] otherwise.
+//! gestures for nasality and voicing. Like the loops study (Perrier, Payan et al., *On loops
+//! and articulatory biomechanics*), it uses a front \[k\] beside front vowels and a back \[k\]
+//! otherwise.
+//!
+//! ## Durations
+//! By default ([`Timing::KLATT_1979`]) each phoneme lasts its duration by the rules of Klatt
+//! (1979) for segments in English sentences ([`durations`]: inherent and minimum durations,
+//! shortening in clusters, in unstressed and in non-final syllables, lengthening at the end of the
+//! phrase), which puts connected speech at about 4–6 syllables per second; transitions take 50 ms
+//! (Payan & Perrier 1997's default). [`Timing::TABLE_1`] is the loops study's own timing
+//! (vowel hold 200 ms, transitions 75 ms, consonant hold 150 ms, whatever the context), which
+//! `tractus loops` uses. [`Timing::tempo`] (`--tempo` on `say` and `score`) multiplies every
+//! time: 0.5 halves the durations.
 //!
 //! ## Timeline
 //! A 50 ms rest opens the utterance while the lung pressure rises. Each phoneme then has an
-//! approach (a 75 ms transition from the previous one; for the first phoneme, the rest) and a
-//! hold (200 ms for a vowel, 150 ms for a consonant; a vowel said on its own is a sustained
-//! vowel, held [`LONE_VOWEL_HOLD_S`]). An utterance that starts with a
+//! approach (a transition from the previous one; for the first phoneme, the rest) and a hold.
+//! With Table 1 the hold is 200 ms for a vowel and 150 ms for a consonant. With Klatt's
+//! durations the hold is the phoneme's duration less the parts of its transitions that sound as
+//! its own: a vowel's formant transitions to and from a consonant belong to the vowel, and the
+//! consonant sounds from its closure or constriction on, which the plant reaches about when the
+//! commands arrive (\[k\] closes 45 ms into its hold and opens 35 ms after it, so that its
+//! closure lasts about its hold); two vowels or two consonants share the transition between them
+//! equally. A hold is at least 20 ms, so a segment shorter than its share of the transitions
+//! and that lasts longer than Klatt's duration (\[ə\] between consonants: about 120 ms instead
+//! of 50). A vowel said on its own is
+//! a sustained vowel, held at least [`LONE_VOWEL_HOLD_S`]. An utterance that starts with a
 //! consonant approaches it from t = 0 over the full transition; one that ends with a consonant
-//! ends when the consonant's release transition does.
+//! ends when the consonant's release transition does. (The times below are Table 1's.)
 //!
 //! - A consonant's oral gesture spans its approach and hold (`start_s` at the approach onset,
 //!   `end_s` at the end of the hold, `transition_s` the approach); it hands back over the same
@@ -43,9 +60,12 @@
 //! IPA symbols, with optional spaces or hyphens between them (`aka`, `a k a`, `ma-na`), and
 //! ASCII spellings for the symbols that are hard to type ([`ALIASES`]). Within a word the
 //! two-letter spellings win (`ae` is \[æ\], `ng` is \[ŋ\]); a space or hyphen separates them
-//! (`a e`, `n g`). A length mark `ː` (or `:`) after a phoneme adds a hold (`aː` is held
-//! 400 ms, `akːa` has a geminate closure). [`INVENTORY`] lists every phoneme; anything else is
-//! refused with its position.
+//! (`a e`, `n g`). A length mark `ː` (or `:`) after a phoneme adds a hold (`aː` is held twice
+//! as long, `akːa` has a geminate closure). A stress mark `ˈ` (or `ˌ`, or `'`) before a
+//! syllable stresses it (`həˈlo`, `h@'lo`); without any, every vowel but \[ə\] is stressed.
+//! [`INVENTORY`] lists every phoneme; anything else is refused with its position.
+
+pub mod durations;
 
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
@@ -95,6 +115,8 @@ pub struct Phoneme {
     /// Length marks after it (`ː` or `:`): each adds one more hold, so `aː` is held twice as
     /// long as `a` (a long vowel) and `kː` is a geminate.
     pub length: u8,
+    /// Whether a stress mark (`ˈ`, `ˌ` or `'`) opens its syllable; set on the syllable's vowel.
+    pub stress_mark: bool,
 }
 
 impl Phoneme {
@@ -109,6 +131,7 @@ const fn vowel(symbol: &'static str) -> Phoneme {
         symbol,
         kind: Kind::Vowel,
         length: 0,
+        stress_mark: false,
     }
 }
 
@@ -148,6 +171,7 @@ const fn made(
             stop,
         },
         length: 0,
+        stress_mark: false,
     }
 }
 
@@ -251,17 +275,34 @@ pub const F0_END_HZ: f32 = 100.0;
 /// Velum opening of a nasal, cm².
 pub const NASAL_PORT_CM2: f32 = 1.0;
 
+/// How long each phoneme is held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Holds {
+    /// Every vowel held `vowel_s`, every consonant `consonant_s`, whatever the context (Table 1
+    /// of *On loops and articulatory biomechanics*: 0.2 and 0.15 s).
+    Fixed {
+        /// Hold of a vowel, s.
+        vowel_s: f32,
+        /// Hold of a consonant, s.
+        consonant_s: f32,
+    },
+    /// Each phoneme lasts its duration by Klatt's (1979) rules ([`durations`]): its approach
+    /// transition and then a hold of the rest, at least `min_hold_s`.
+    Klatt1979 {
+        /// Shortest hold, s.
+        min_hold_s: f32,
+    },
+}
+
 /// The timing of the front end, s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Timing {
     /// Rest before the first hold, while the lung pressure rises. Default 0.05.
     pub rest_s: f32,
-    /// Hold of a vowel. Default 0.2 (Table 1).
-    pub vowel_hold_s: f32,
-    /// Hold of a consonant. Default 0.15 (Table 1).
-    pub consonant_hold_s: f32,
-    /// Transition between phonemes, toward and from a consonant alike. Default 0.075
-    /// (Table 1).
+    /// The holds. Default [`Holds::Klatt1979`] with a 0.02 s shortest hold.
+    pub holds: Holds,
+    /// Transition between phonemes, toward and from a consonant alike. Default 0.05 (Payan &
+    /// Perrier's 50 ms; Table 1 has 0.075).
     pub transition_s: f32,
     /// Transition of the velum gestures. Default 0.05.
     pub velum_transition_s: f32,
@@ -270,28 +311,67 @@ pub struct Timing {
     pub glottis_transition_s: f32,
     /// Fall of the lung pressure at the end. Default 0.06.
     pub final_fall_s: f32,
+    /// Multiplies every time of the plan, holds, transitions, rest and fall alike: 0.5 halves
+    /// the utterance's duration (speaks twice as fast), 2 doubles it. Default 1.
+    pub tempo: f32,
 }
 
+/// Smallest and largest [`Timing::tempo`].
+pub const TEMPO_RANGE: [f32; 2] = [0.25, 4.0];
+
 impl Timing {
-    /// Table 1 of *On loops and articulatory biomechanics*, with the rest, velum, glottis and
-    /// final-fall times above.
+    /// Table 1 of *On loops and articulatory biomechanics* (vowel hold 200 ms, consonant hold
+    /// 150 ms, transitions 75 ms), with the rest, velum, glottis and final-fall times above: the
+    /// loops study's timing.
     pub const TABLE_1: Timing = Timing {
         rest_s: 0.05,
-        vowel_hold_s: 0.2,
-        consonant_hold_s: 0.15,
+        holds: Holds::Fixed {
+            vowel_s: 0.2,
+            consonant_s: 0.15,
+        },
         transition_s: 0.075,
         velum_transition_s: 0.05,
         glottis_transition_s: 0.05,
         final_fall_s: 0.06,
+        tempo: 1.0,
     };
 
-    /// Checks that every time is finite and non-negative, holds are positive and transitions
-    /// at most [`MAX_TRANSITION_S`].
+    /// Connected speech: Klatt's (1979) durations ([`durations`]) with 50 ms transitions (the
+    /// default).
+    pub const KLATT_1979: Timing = Timing {
+        rest_s: 0.05,
+        holds: Holds::Klatt1979 { min_hold_s: 0.02 },
+        transition_s: 0.05,
+        velum_transition_s: 0.05,
+        glottis_transition_s: 0.05,
+        final_fall_s: 0.06,
+        tempo: 1.0,
+    };
+
+    /// Checks that every time is finite and non-negative, holds are positive, transitions at
+    /// most [`MAX_TRANSITION_S`] once scaled by the tempo, and the tempo within [`TEMPO_RANGE`].
     pub fn validate(&self) -> Result<()> {
+        let (hold_a, hold_b) = match self.holds {
+            Holds::Fixed {
+                vowel_s,
+                consonant_s,
+            } => (("vowel hold", vowel_s), ("consonant hold", consonant_s)),
+            Holds::Klatt1979 { min_hold_s } => {
+                (("shortest hold", min_hold_s), ("shortest hold", min_hold_s))
+            }
+        };
+        let tempo_ok =
+            self.tempo.is_finite() && self.tempo >= TEMPO_RANGE[0] && self.tempo <= TEMPO_RANGE[1];
+        if !tempo_ok {
+            return Err(Error::Usage(format!(
+                "timing: tempo {} is out of range: must be within {} to {}",
+                self.tempo, TEMPO_RANGE[0], TEMPO_RANGE[1]
+            )));
+        }
         let fields = [
             ("rest_s", self.rest_s, false),
-            ("vowel_hold_s", self.vowel_hold_s, false),
-            ("consonant_hold_s", self.consonant_hold_s, false),
+            (hold_a.0, hold_a.1, false),
+            (hold_b.0, hold_b.1, false),
             ("transition_s", self.transition_s, true),
             ("velum_transition_s", self.velum_transition_s, true),
             ("glottis_transition_s", self.glottis_transition_s, true),
@@ -300,8 +380,8 @@ impl Timing {
         for (name, v, is_transition) in fields {
             let bad = !v.is_finite()
                 || v < 0.0
-                || (name.ends_with("hold_s") && v == 0.0)
-                || (is_transition && v > MAX_TRANSITION_S);
+                || (name.ends_with("hold") && v == 0.0)
+                || (is_transition && v * self.tempo > MAX_TRANSITION_S);
             if bad {
                 return Err(Error::Usage(format!(
                     "timing: `{name}` = {v} s is out of range"
@@ -314,7 +394,7 @@ impl Timing {
 
 impl Default for Timing {
     fn default() -> Self {
-        Timing::TABLE_1
+        Timing::KLATT_1979
     }
 }
 
@@ -364,6 +444,19 @@ pub const MAX_LENGTH_MARKS: u8 = 8;
 /// lab's recordings of isolated vowels, long enough for a steady formant measurement.
 pub const LONE_VOWEL_HOLD_S: f64 = 0.5;
 
+/// Stress marks: IPA primary `ˈ` and secondary `ˌ`, and ASCII `'`. Each stands before the
+/// syllable it stresses; with any in the text, the syllables without one are unstressed
+/// ([`durations`]).
+pub const STRESS_MARKS: [char; 3] = ['ˈ', 'ˌ', '\''];
+
+/// Appends `p`; a vowel takes the stress mark that waits for it.
+fn push(out: &mut Vec<Phoneme>, mut p: Phoneme, stress_at: &mut Option<usize>) {
+    if p.is_vowel() && stress_at.take().is_some() {
+        p.stress_mark = true;
+    }
+    out.push(p);
+}
+
 /// The phonemes of `text`.
 pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
     let err = |message: String| Error::Phonemes {
@@ -372,10 +465,25 @@ pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
     };
     let chars: Vec<char> = text.chars().collect();
     let mut out: Vec<Phoneme> = Vec::new();
+    // The character of a stress mark that waits for its syllable's vowel.
+    let mut stress_at: Option<usize> = None;
     let mut i = 0;
     while i < chars.len() {
         let c = chars[i];
         if c.is_whitespace() || c == '-' {
+            i += 1;
+            continue;
+        }
+        if STRESS_MARKS.contains(&c) {
+            if let Some(at) = stress_at {
+                return Err(err(format!(
+                    "the stress mark at character {} is followed by another at character {} \
+                     before a vowel",
+                    at + 1,
+                    i + 1
+                )));
+            }
+            stress_at = Some(i);
             i += 1;
             continue;
         }
@@ -397,13 +505,13 @@ pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
         if let Some(&next) = chars.get(i + 1) {
             let pair: String = [c, next].iter().collect();
             if let Some(p) = phoneme(&pair) {
-                out.push(p);
+                push(&mut out, p, &mut stress_at);
                 i += 2;
                 continue;
             }
         }
         match phoneme(c.encode_utf8(&mut [0; 4])) {
-            Some(p) => out.push(p),
+            Some(p) => push(&mut out, p, &mut stress_at),
             None => {
                 let lower: String = c.to_lowercase().collect();
                 let hint = if lower != c.to_string() && phoneme(&lower).is_some() {
@@ -419,6 +527,12 @@ pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
             }
         }
         i += 1;
+    }
+    if let Some(at) = stress_at {
+        return Err(err(format!(
+            "the stress mark at character {} is followed by no vowel",
+            at + 1
+        )));
     }
     if out.is_empty() {
         return Err(err(format!("no phonemes to say; {}", inventory_text())));
@@ -488,10 +602,48 @@ fn layer(spans: &[(Aim, f64, f64)], background: Aim, end_s: f64) -> Vec<(Aim, f6
     out
 }
 
+/// The part of a transition between `p` and its neighbour `q` that sounds as `p`: a vowel takes
+/// the whole of a transition to or from a consonant (its formant transitions; the consonant
+/// sounds from its closure or constriction on), phonemes of one kind share it equally.
+fn sounding_share(p: &Phoneme, q: &Phoneme) -> f64 {
+    match (p.is_vowel(), q.is_vowel()) {
+        (true, false) => 1.0,
+        (false, true) => 0.0,
+        _ => 0.5,
+    }
+}
+
+/// How much earlier than its segment a consonant after a vowel starts its hold (at tempo 1), s:
+/// the plant closes some time after the commands arrive, the heavier articulator later, so the
+/// commands lead the sound. The leads are the closing latencies measured in the trace of
+/// \[apa\], \[ata\], \[aka\] with 50 ms transitions (the closure's start less the hold's):
+/// lips 17 ms, tongue tip 37 ms, tongue body 57 ms; \[h\] has none.
+fn closing_lead_s(p: &Phoneme) -> f64 {
+    match p.kind {
+        Kind::Consonant {
+            constriction: Constriction::Posture(Tier::Lips, _),
+            ..
+        } => 0.017,
+        Kind::Consonant {
+            constriction: Constriction::Posture(Tier::TongueTip, _),
+            ..
+        } => 0.037,
+        Kind::Consonant {
+            constriction: Constriction::Velar | Constriction::Posture(_, _),
+            ..
+        } => 0.057,
+        _ => 0.0,
+    }
+}
+
 /// The gestures and contours of `phonemes`, and the utterance's end, s.
 fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
     let tr = f64::from(timing.transition_s);
     let rest = f64::from(timing.rest_s);
+    let klatt_ms = match timing.holds {
+        Holds::Klatt1979 { .. } => durations::durations_ms(phonemes),
+        Holds::Fixed { .. } => Vec::new(),
+    };
     let mut slots = Vec::with_capacity(phonemes.len());
     let mut t = 0.0;
     for (i, p) in phonemes.iter().enumerate() {
@@ -500,15 +652,36 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             (0, false) => rest.max(tr),
             _ => t + tr,
         };
-        let hold = if p.is_vowel() {
-            let h = f64::from(timing.vowel_hold_s);
-            if phonemes.len() == 1 {
-                h.max(LONE_VOWEL_HOLD_S)
-            } else {
-                h
+        let hold = match timing.holds {
+            Holds::Fixed {
+                vowel_s,
+                consonant_s,
+            } => f64::from(if p.is_vowel() { vowel_s } else { consonant_s }),
+            // The phoneme's duration less the parts of its transitions that sound as its own
+            // (module doc, "Timeline").
+            Holds::Klatt1979 { min_hold_s } => {
+                let before = i.checked_sub(1).map(|j| &phonemes[j]);
+                let after = phonemes.get(i + 1);
+                let own: f64 = [before, after]
+                    .into_iter()
+                    .flatten()
+                    .map(|q| tr * sounding_share(p, q))
+                    .sum();
+                // A consonant after a vowel starts its hold `lead_s` early, which the vowel
+                // gives up: the plant closes that long after the commands arrive.
+                let shift = match (before, after) {
+                    (Some(b), _) if !p.is_vowel() && b.is_vowel() => closing_lead_s(p),
+                    (_, Some(a)) if p.is_vowel() => -closing_lead_s(a),
+                    _ => 0.0,
+                };
+                let own = own - shift;
+                (1e-3 * klatt_ms[i] - own).max(f64::from(min_hold_s))
             }
+        };
+        let hold = if p.is_vowel() && phonemes.len() == 1 {
+            hold.max(LONE_VOWEL_HOLD_S)
         } else {
-            f64::from(timing.consonant_hold_s)
+            hold
         };
         let hold_end_s = hold_start_s + hold * f64::from(1 + u32::from(p.length));
         slots.push(Slot {
@@ -643,7 +816,18 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         ),
         (Contour::LungPressure, end_s, 0.0),
     ];
-    (gestures, contours, end_s)
+    // The tempo scales the whole plan.
+    let k = f64::from(timing.tempo);
+    for g in &mut gestures {
+        g.start_s *= k;
+        g.end_s *= k;
+        g.transition_s *= k;
+    }
+    let contours = contours
+        .into_iter()
+        .map(|(c, t_s, value)| (c, t_s * k, value))
+        .collect();
+    (gestures, contours, end_s * k)
 }
 
 /// A time of the plan as a score time: rounded to whole microseconds, so that sums of the
@@ -652,9 +836,10 @@ fn seconds(t_s: f64) -> f32 {
     ((t_s * 1e6).round() / 1e6) as f32
 }
 
-/// The score of phoneme `text` with [`Timing::TABLE_1`], posture names resolved in `lib`.
+/// The score of phoneme `text` with the default timing ([`Timing::KLATT_1979`]), posture names
+/// resolved in `lib`.
 pub fn score<L: PostureNames + ?Sized>(text: &str, lib: &L) -> Result<Box<HostScore>> {
-    score_with(text, &Timing::TABLE_1, lib)
+    score_with(text, &Timing::default(), lib)
 }
 
 /// The score of phoneme `text` with `timing`, posture names resolved in `lib`.

@@ -55,6 +55,9 @@ pub struct Args {
     /// Format to print.
     #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
     pub format: OutputFormat,
+    /// The speaking rate of PHONEMES.
+    #[command(flatten)]
+    pub tempo: crate::cli::say::TempoArgs,
 }
 
 /// The posture library that `tractus score` resolves names against: the one the engine
@@ -68,7 +71,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let lib = library();
     let score = match (&args.file, &args.phonemes) {
         (Some(path), _) => score_file::read_score(path, lib)?,
-        (None, Some(text)) => phonemes::score(text, lib)?,
+        (None, Some(text)) => phonemes::score_with(text, &args.tempo.timing()?, lib)?,
         (None, None) => {
             return Err(Error::Usage("give PHONEMES or --file SCORE".to_owned()));
         }

@@ -65,8 +65,9 @@ fn symbols(text: &str) -> Vec<&'static str> {
     parse(text).unwrap().iter().map(|p| p.symbol).collect()
 }
 
+/// The score of `text` with Table 1's timing, which the timeline tests below spell out.
 fn sc(text: &str) -> Box<HostScore> {
-    score(text, NAMES).unwrap()
+    score_with(text, &Timing::TABLE_1, NAMES).unwrap()
 }
 
 // Table 1 of the seed study, s.
@@ -364,7 +365,7 @@ fn a_library_without_a_needed_posture_is_an_internal_error() {
 
 #[test]
 fn overlong_text_is_refused() {
-    let text = "a ".repeat(3000);
+    let text = "a ".repeat(5000);
     let Err(Error::Phonemes {
         text: shown,
         message,
@@ -379,7 +380,10 @@ fn overlong_text_is_refused() {
 #[test]
 fn timing_is_validated() {
     let bad = Timing {
-        vowel_hold_s: 0.0,
+        holds: Holds::Fixed {
+            vowel_s: 0.0,
+            consonant_s: 0.15,
+        },
         ..Timing::TABLE_1
     };
     assert!(matches!(bad.validate(), Err(Error::Usage(_))));
@@ -388,11 +392,35 @@ fn timing_is_validated() {
         ..Timing::TABLE_1
     };
     assert!(nan.validate().is_err());
+    let no_hold = Timing {
+        holds: Holds::Klatt1979 { min_hold_s: 0.0 },
+        ..Timing::KLATT_1979
+    };
+    assert!(no_hold.validate().is_err());
+    for tempo in [0.2, 4.5, f32::NAN, -1.0] {
+        let e = Timing {
+            tempo,
+            ..Timing::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("tempo"), "{tempo}: {e}");
+    }
+    // A transition scaled past the longest a gesture may have.
+    let slow = Timing {
+        transition_s: 0.9 * MAX_TRANSITION_S,
+        tempo: 2.0,
+        ..Timing::TABLE_1
+    };
+    assert!(slow.validate().is_err());
     assert!(Timing::default().validate().is_ok());
+    assert!(Timing::TABLE_1.validate().is_ok());
     // Other timings stay consistent: the consonant onset is rest + vowel hold.
     let slow = Timing {
-        vowel_hold_s: 0.3,
-        consonant_hold_s: 0.1,
+        holds: Holds::Fixed {
+            vowel_s: 0.3,
+            consonant_s: 0.1,
+        },
         ..Timing::TABLE_1
     };
     let s = score_with("aka", &slow, NAMES).unwrap();
@@ -481,9 +509,148 @@ fn a_lone_vowel_is_sustained_and_length_marks_add_holds() {
 }
 
 #[test]
+fn stress_marks_stress_their_syllable_only() {
+    let p = parse("həˈlo").unwrap();
+    let marks: Vec<bool> = p.iter().map(|p| p.stress_mark).collect();
+    assert_eq!(marks, [false, false, false, true]);
+    assert_eq!(parse("h@'lo").unwrap(), p);
+    // Marked, the unmarked syllables are unstressed and shorter.
+    let plain = klatt("pataka");
+    let marked = klatt("ˈpataka");
+    assert!((marked[1] - plain[1]).abs() < 1e-9, "{marked:?} {plain:?}");
+    assert!(
+        marked[3] < plain[3] && marked[5] < plain[5],
+        "{marked:?} {plain:?}"
+    );
+    for (text, needle) in [
+        ("aˈ", "followed by no vowel"),
+        ("ˈˈa", "followed by another"),
+    ] {
+        let e = parse(text).unwrap_err().to_string();
+        assert!(e.contains(needle), "{text}: {e}");
+    }
+}
+
+#[test]
 fn a_length_mark_must_follow_a_phoneme() {
     for text in ["ːa", "a ːka", "a-:ka"] {
         let e = parse(text).unwrap_err().to_string();
         assert!(e.contains("length mark"), "{text}: {e}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Klatt's (1979) durations, the default.
+
+fn klatt(text: &str) -> Vec<f64> {
+    durations::durations_ms(&parse(text).unwrap())
+}
+
+#[test]
+fn every_phoneme_has_its_own_inherent_and_minimum_duration() {
+    for p in INVENTORY {
+        let (inherent, minimum) = durations::inherent_and_minimum_ms(p.symbol).unwrap();
+        assert!(minimum > 0.0 && inherent > minimum, "{}", p.symbol);
+    }
+    assert_eq!(durations::inherent_and_minimum_ms("x"), None);
+}
+
+#[test]
+fn klatt_durations_of_aka_and_hello_follow_the_rules() {
+    // [aka]: the first [a] (240/100 ms) is not phrase-final (60 %), not word-final (85 %), in a
+    // polysyllabic word (80 %) and before a voiceless plosive (70 % at half strength: 85 %);
+    // [k] (80/60) is not word-initial (85 %); the last [a] is phrase-final (140 %), open and
+    // final (120 %), polysyllabic (80 %), and after [k] 25 ms longer.
+    let d = klatt("aka");
+    let first = 100.0 + 140.0 * 0.60 * 0.85 * 0.80 * 0.85;
+    let last = 100.0 + 140.0 * 1.4 * 1.2 * 0.8 + 25.0;
+    for (got, want) in d.iter().zip([first, 60.0 + 20.0 * 0.85, last]) {
+        assert!((got - want).abs() < 1e-9, "{d:?}");
+    }
+    // "hello": [h] opens the unstressed syllable of [ə] (MINDUR halved, 70 %); [ə] is
+    // non-final, non-word-final, polysyllabic and unstressed inside the word (50 %).
+    let d = klatt("h ə l o");
+    let want = [
+        10.0 + 70.0 * 0.7,
+        30.0 + 90.0 * 0.6 * 0.85 * 0.8 * 0.5,
+        40.0 + 40.0 * 0.85,
+        80.0 + 140.0 * 1.4 * 1.2 * 0.8,
+    ];
+    for (got, want) in d.iter().zip(want) {
+        assert!((got - want).abs() < 1e-9, "{d:?}");
+    }
+}
+
+#[test]
+fn klatt_context_effects_point_the_right_way() {
+    // A vowel is longer before a voiced consonant than before a voiceless one (rule 9).
+    assert!(klatt("aba")[0] > klatt("apa")[0]);
+    assert!(klatt("aza")[0] > klatt("asa")[0]);
+    // Phrase-final lengthening (rule 2) and non-final shortening (rule 3).
+    let mama = klatt("mama");
+    assert!(mama[3] > 1.5 * mama[1], "{mama:?}");
+    // Consonants shorten in clusters (rule 10).
+    assert!(klatt("aksa")[1] < klatt("aka")[1]);
+    // Polysyllabic words shorten their vowels (rule 5).
+    assert!(klatt("mamama")[3] < klatt("mama")[1] + 1e-9);
+    // Every duration stays at or above the segment's minimum (halved when unstressed).
+    for text in ["aka", "h ə l o", "maniʃa", "kst", "aiu", "əpəpə"] {
+        for (p, d) in parse(text).unwrap().iter().zip(klatt(text)) {
+            let (_, minimum) = durations::inherent_and_minimum_ms(p.symbol).unwrap();
+            assert!(d >= 0.5 * minimum - 1e-9, "{text}: {} {d}", p.symbol);
+        }
+    }
+}
+
+#[test]
+fn utterances_last_as_connected_speech() {
+    let duration = |text: &str| score(text, NAMES).unwrap().duration_s();
+    let hello = duration("h ə l o");
+    assert!((0.45..=0.75).contains(&hello), "h ə l o: {hello} s");
+    let aka = duration("aka");
+    assert!((0.45..=0.7).contains(&aka), "aka: {aka} s");
+    // Connected speech runs at about 4 to 6 syllables per second (the opening rest aside).
+    for (text, syllables) in [
+        ("ˈmanəˈsalə", 4.0),
+        ("ˈpatəkaˈpatəka", 6.0),
+        ("təˈmato", 3.0),
+        ("ˈbanaˈnalaˈmanə", 6.0),
+    ] {
+        let rate = syllables / (duration(text) - REST);
+        println!("{text}: {rate:.1} syllables/s");
+        assert!((4.0..=6.0).contains(&rate), "{text}: {rate:.2} syllables/s");
+    }
+    // The loops study keeps Table 1: [aka] lasts 0.75 s there.
+    assert!((sc("aka").duration_s() - 0.75).abs() < ATOL_S);
+}
+
+#[test]
+fn tempo_scales_every_time() {
+    let at = |tempo: f32, text: &str| {
+        let timing = Timing {
+            tempo,
+            ..Timing::default()
+        };
+        score_with(text, &timing, NAMES).unwrap()
+    };
+    for text in ["aka", "h ə l o", "maniʃa", "a"] {
+        let (one, half, double) = (at(1.0, text), at(0.5, text), at(2.0, text));
+        assert!(
+            (half.duration_s() - 0.5 * one.duration_s()).abs() < 2e-6,
+            "{text}"
+        );
+        assert!(
+            (double.duration_s() - 2.0 * one.duration_s()).abs() < 2e-6,
+            "{text}"
+        );
+        for t in TIERS {
+            for (a, b) in one.gestures(t).iter().zip(half.gestures(t)) {
+                assert_eq!(a.target, b.target);
+                assert!((b.start_s - 0.5 * a.start_s).abs() < 2e-6, "{text} {t:?}");
+                assert!((b.end_s - 0.5 * a.end_s).abs() < 2e-6, "{text} {t:?}");
+                assert!((b.transition_s - 0.5 * a.transition_s).abs() < 2e-6);
+            }
+            assert_eq!(one.gestures(t).len(), half.gestures(t).len());
+        }
     }
 }
