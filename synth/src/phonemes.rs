@@ -616,6 +616,26 @@ fn closing_lead_s(p: &Phoneme) -> f64 {
     }
 }
 
+/// How long after the end of its hold a voiceless stop before a vowel keeps the glottis open
+/// (at tempo 1), s: the plant's release latency (the burst comes after the hold's end, measured
+/// in the trace of \[apa\], \[ata\], \[aka\]: lips 27 ms, tongue tip 41 ms, tongue body
+/// 26 ms), then the mean voice onset time of English /p t k/ in Lisker & Abramson (1964), "A
+/// cross-language study of voicing in initial stops", Word 20:384–422: 58, 70 and 80 ms. Voicing
+/// comes back as the glottis starts to close ([`Timing::glottis_transition_s`]).
+fn voice_onset_s(p: &Phoneme) -> f64 {
+    match p.kind {
+        Kind::Consonant {
+            constriction: Constriction::Posture(Tier::Lips, _),
+            ..
+        } => 0.027 + 0.058,
+        Kind::Consonant {
+            constriction: Constriction::Posture(Tier::TongueTip, _),
+            ..
+        } => 0.041 + 0.070,
+        _ => 0.026 + 0.080,
+    }
+}
+
 /// The gestures and contours of `phonemes`, and the utterance's end, s.
 fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
     let tr = f64::from(timing.transition_s);
@@ -736,7 +756,8 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         if glottal != "modal" {
             // A voiceless stop opens the glottis as its closure forms, so the vowel is voiced
             // up to the closure (Löfqvist 1980: glottal abduction peaks near the release), and
-            // closes it over its release transition, which makes its aspiration. A voiceless
+            // before a vowel keeps it open for its place's voice onset time after the release
+            // ([`voice_onset_s`]), which makes its aspiration. A voiceless
             // fricative's opening spans its hold: it opens as the constriction forms and is
             // closed again by the release, so that voicing gives way to frication and comes back
             // at the release without a silent gap either side (Löfqvist & Yoshioka 1980: the
@@ -745,6 +766,9 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             // glottis once. [h], no oral gesture, spans its approach.
             let before_vowel = phonemes.get(i + 1).is_none_or(Phoneme::is_vowel);
             let (start_s, end_s) = match (stop, glottal) {
+                (true, "voiceless") if before_vowel => {
+                    (slot.hold_start_s, slot.hold_end_s + voice_onset_s(p))
+                }
                 (true, _) => (slot.hold_start_s, span_end),
                 (false, "voiceless") if before_vowel => (slot.hold_start_s, slot.hold_end_s),
                 (false, "voiceless") => (slot.hold_start_s, span_end),

@@ -1002,7 +1002,9 @@ pub fn report(u: &Utterance) -> Report {
             ));
             let click = click_ratio(u, s);
             m.push(Measure::new(name::CLICK, click, "", Some((0.0, 1.0))));
-            let t_vowel = s.vowels[1].0 + 0.5 * (s.vowels[1].1 - s.vowels[1].0);
+            // Three quarters into the vowel: past a long voice onset, before the final fall of the
+            // lung pressure.
+            let t_vowel = s.vowels[1].0 + 0.75 * (s.vowels[1].1 - s.vowels[1].0);
             let onset = voicing.onset(s.release, t_vowel);
             let vot = onset.map_or(f64::NAN, |t| 1e3 * (t - s.release));
             let range = if s.voiced {

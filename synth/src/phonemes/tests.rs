@@ -172,12 +172,19 @@ fn front_k_beside_front_vowels_back_k_elsewhere() {
 
 #[test]
 fn voiceless_consonants_open_the_glottis_over_hold_and_transitions() {
-    // A voiceless stop opens the glottis from its hold (as the closure forms) to the end of its
-    // release transition; a fricative before a vowel over its hold only.
+    // A voiceless stop before a vowel opens the glottis from its hold (as the closure forms)
+    // to its release latency plus its place's voice onset time after the hold (lips 27 + 58 ms,
+    // tongue tip 41 + 70 ms, tongue body 26 + 80 ms); a fricative before a vowel over its hold
+    // only.
     let onset = REST + VOWEL_HOLD;
     let hold_end = onset + TRANSITION + CONSONANT_HOLD;
-    let release_end = hold_end + TRANSITION;
-    for (text, to) in [("aka", release_end), ("asa", hold_end), ("afa", hold_end)] {
+    for (text, to) in [
+        ("apa", hold_end + 0.085),
+        ("ata", hold_end + 0.111),
+        ("aka", hold_end + 0.106),
+        ("asa", hold_end),
+        ("afa", hold_end),
+    ] {
         let s = sc(text);
         assert_spans(
             &tier(&s, Tier::Glottis),
