@@ -53,8 +53,9 @@
 //!
 //! Cost, measured by `scripts/callgrind-budget.sh plant 800` (a gate in CI): about 33.5 M
 //! instructions per simulated second (760 per audio sample at 44.1 kHz) for plant and geometry
-//! together. The plant is 28 KB (its state, [`PlantState`], 1.8 KB): the fibres' points and
-//! nodes sit in shared pools rather than in per-fibre arrays of the longest chain's size.
+//! together. The plant is 30 KB (its state, [`PlantState`], 1.8 KB; the contact stage's
+//! per-step findings, [`ContactStep`], 1 KB of it): the fibres' points and nodes sit in shared
+//! pools ([`Fibres`]) rather than in per-fibre arrays of the longest chain's size.
 //!
 //! Units: mm, s, N; λ in mm, angles in degrees, port area in cm².
 
