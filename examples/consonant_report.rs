@@ -1,21 +1,21 @@
 //! The consonant meters of `tests/consonants.rs` as a table, for any utterances and rates.
 //!
 //! ```sh
-//! cargo run --release --example consonant_report                      # issue 11's whole set
+//! cargo run --release --example consonant_report                      # the whole set below
 //! cargo run --release --example consonant_report -- asa aʃa aka --rate 16000 --rate 44100
 //! ```
 //!
 //! Each utterance is rendered with `say`'s front end and engine; a vowel–consonant–vowel gets
 //! its consonant's measures (the segments from its trace and score; `tests/support/meters.rs`
 //! documents every measure and its source), any utterance its durations. Each number carries
-//! issue 11's range and `ok` or `FAIL`; the comparisons between utterances follow, and a count.
+//! its accepted range and `ok` or `FAIL`; the comparisons between utterances follow, and a count.
 
 #[path = "../tests/support/meters.rs"]
 mod meters;
 
 use std::process::ExitCode;
 
-/// Issue 11's utterances: fricatives in three vowel contexts, stops, nasals, and the rate's two.
+/// The utterances measured by default: fricatives in three vowel contexts, stops, nasals, and the rate's two.
 const DEFAULT: &[&str] = &[
     "asa", "aza", "aʃa", "afa", "ava", "isi", "izi", "iʃi", "ifi", "ivi", "usu", "uzu", "uʃu",
     "ufu", "uvu", "apa", "ata", "aka", "aba", "ada", "aga", "ama", "ana", "aŋa", "h ə l o",
@@ -37,7 +37,7 @@ fn main() -> ExitCode {
             "-h" | "--help" => {
                 println!(
                     "usage: consonant_report [UTTERANCE ...] [--rate HZ ...]\n\
-                     default: issue 11's set at 44100 and 16000 Hz"
+                     default: the consonant set at 44100 and 16000 Hz"
                 );
                 return ExitCode::SUCCESS;
             }

@@ -729,7 +729,7 @@ pub fn vowel_after(u: &Utterance, s: &Vcv) -> (f64, f64) {
 // ---------------------------------------------------------------------------------------------
 // The table.
 
-/// One measured number and the range issue 11's acceptance asks of it.
+/// One measured number and the range the consonants' acceptance asks of it.
 #[derive(Clone, Debug)]
 pub struct Measure {
     /// What was measured.
@@ -850,7 +850,7 @@ pub mod name {
 const NO_MORE_THAN: f64 = f64::NEG_INFINITY;
 const NO_LESS_THAN: f64 = f64::INFINITY;
 
-/// Every measure of a VCV's consonant (module doc), with issue 11's range where it sets one;
+/// Every measure of a VCV's consonant (module doc), with its accepted range where there is one;
 /// the durations of any utterance.
 pub struct Report {
     /// The utterance.
