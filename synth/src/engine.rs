@@ -327,32 +327,93 @@ pub fn render_observed<const G: usize, const B: usize>(
     progress: &mut dyn FnMut(f32),
 ) -> Result<Rendering> {
     let total = rendered_samples(score, settings)?;
+    let mut samples = Vec::with_capacity(total);
+    let mut tr: Option<Trace> = None;
+    render_streamed(
+        score,
+        settings,
+        trace,
+        &mut |f| {
+            samples.extend_from_slice(f.samples);
+            if let Some(row) = f.trace_row {
+                tr.get_or_insert_with(|| Trace {
+                    columns: f.columns.to_vec(),
+                    rows: Vec::with_capacity(total / f.samples.len().max(1) + 1),
+                })
+                .rows
+                .push(row.to_vec());
+            }
+            observe(f.synth);
+            Ok(())
+        },
+        progress,
+    )?;
+    Ok(Rendering {
+        samples,
+        sample_rate_hz: settings.sample_rate_hz,
+        trace: tr,
+    })
+}
+
+/// One control frame of a render, as [`render_streamed`] hands it on.
+#[derive(Clone, Copy)]
+pub struct Frame<'a> {
+    /// The frame's samples: radiated pressure at 1 m, Pa (the last frame may be short).
+    pub samples: &'a [f32],
+    /// The trace's column names ([`trace_columns`]), the same for every frame.
+    pub columns: &'a [String],
+    /// The frame's trace row, when the trace is asked for.
+    pub trace_row: Option<&'a [f32]>,
+    /// The synthesizer at the frame's end.
+    pub synth: &'a Synthesizer,
+}
+
+/// Renders `score` one control frame at a time, handing each frame to `sink` as it is made, so
+/// that nothing grows with the utterance's length; the samples are those of [`render`], bit for
+/// bit. A `sink` error stops the render and is returned. The end checks are those of
+/// [`render`]: a plant fault or a non-finite sample is an error, after the last frame.
+pub fn render_streamed<const G: usize, const B: usize>(
+    score: &Score<G, B>,
+    settings: &EngineSettings,
+    trace: bool,
+    sink: &mut dyn FnMut(Frame<'_>) -> Result<()>,
+    progress: &mut dyn FnMut(f32),
+) -> Result<()> {
+    let total = rendered_samples(score, settings)?;
     let mut synth = settings.synthesizer()?;
     let frame = synth.frame_samples();
-    let mut samples = vec![0.0f32; total];
+    let mut block = vec![0.0f32; frame];
     let sections = synth.plant().area_function().len().min(MAX_SECTIONS);
-    let mut tr = trace.then(|| Trace {
-        columns: trace_columns(sections),
-        rows: Vec::with_capacity(total / frame + 1),
-    });
+    let columns = if trace {
+        trace_columns(sections)
+    } else {
+        Vec::new()
+    };
     let report_every = (settings.sample_rate_hz as usize / 10).max(frame);
     let mut next_report = 0usize;
     let mut done = 0usize;
+    let mut finite = true;
     while done < total {
         let n = frame.min(total - done);
-        let block = &mut samples[done..done + n];
-        match tr.as_mut() {
-            None => synth.process(score, block),
-            Some(t) => {
-                let mut means = FrameMeans::default();
-                for y in block.iter_mut() {
-                    synth.process(score, core::slice::from_mut(y));
-                    means.add(&synth.voice().probe());
-                }
-                t.rows.push(trace_row(&synth, &means, sections));
+        let block = &mut block[..n];
+        let row = if trace {
+            let mut means = FrameMeans::default();
+            for y in block.iter_mut() {
+                synth.process(score, core::slice::from_mut(y));
+                means.add(&synth.voice().probe());
             }
-        }
-        observe(&synth);
+            Some(trace_row(&synth, &means, sections))
+        } else {
+            synth.process(score, block);
+            None
+        };
+        finite &= block.iter().all(|v| v.is_finite());
+        sink(Frame {
+            samples: block,
+            columns: &columns,
+            trace_row: row.as_deref(),
+            synth: &synth,
+        })?;
         done += n;
         if done >= next_report {
             progress(done as f32 / total as f32);
@@ -364,16 +425,12 @@ pub fn render_observed<const G: usize, const B: usize>(
             "the plant's guard tripped during the render: {f:?}"
         )));
     }
-    if samples.iter().any(|v| !v.is_finite()) {
+    if !finite {
         return Err(Error::Internal(
             "the render produced a non-finite sample".into(),
         ));
     }
-    Ok(Rendering {
-        samples,
-        sample_rate_hz: settings.sample_rate_hz,
-        trace: tr,
-    })
+    Ok(())
 }
 
 /// Copies of the plant at chosen instants of a render: an observer for [`render_observed`].

@@ -5,6 +5,7 @@
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+
 use tractus_synth::cli;
 
 /// Articulatory speech synthesis from gestural scores through physiology.
@@ -60,6 +61,10 @@ fn main() -> ExitCode {
         Command::Live(args) => cli::live::run(args),
         Command::Loops(args) => cli::loops::run(args, &mut stdout),
     };
+    // What is still buffered for standard output must reach it, or the command failed.
+    let result = result.and_then(|()| {
+        std::io::Write::flush(&mut stdout).map_err(|e| tractus_synth::Error::io("<stdout>", e))
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

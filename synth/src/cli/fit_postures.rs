@@ -56,9 +56,19 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     if args.jobs == Some(0) {
         return Err(Error::Usage("--jobs 0: at least one thread".into()));
     }
+    // The table's file is opened (as a temporary beside it) before the fit, so that a folder
+    // that is missing or cannot be written is refused before minutes of work.
+    let mut outs = output::Outputs::new(&[])?;
+    let table = (!args.check).then(|| outs.add(&args.out)).transpose()?;
+    let stdout_error = |e: std::io::Error| Error::io("<stdout>", e);
+    // The first failure to print; the report of a fit that could not be shown is an error.
+    let mut printed: std::io::Result<()> = Ok(());
     let mut print = |row: &Row| {
-        let _ = out.write_all(fit::report(row).as_bytes());
-        let _ = out.flush();
+        if printed.is_ok() {
+            printed = out
+                .write_all(fit::report(row).as_bytes())
+                .and_then(|()| out.flush());
+        }
     };
     let start = std::time::Instant::now();
     let rows = if args.check {
@@ -72,10 +82,15 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
             ..FitSettings::default()
         };
         let rows = fit::fit_table(&args.only, &settings, &mut print)?;
-        let source = fit::table_source(&command_line(args), &rows);
-        output::write_atomic(&args.out, source.as_bytes())?;
+        if let Some(id) = table {
+            let source = fit::table_source(&command_line(args), &rows);
+            outs.write_all(id, source.as_bytes())?;
+        }
         rows
     };
+    printed.map_err(stdout_error)?;
+    // A table that misses a goal is still written, as documented.
+    outs.commit()?;
     let missed: Vec<&str> = rows
         .iter()
         .filter(|r| !r.misses.is_empty())
@@ -87,7 +102,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     } else {
         args.only.len()
     };
-    let _ = writeln!(
+    writeln!(
         out,
         "{verb} {counted} postures in {:.1} s{}",
         start.elapsed().as_secs_f64(),
@@ -96,10 +111,12 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
         } else {
             format!("; wrote {}", args.out.display())
         }
-    );
+    )
+    .map_err(stdout_error)?;
     if missed.is_empty() {
-        let _ = writeln!(out, "every goal met");
-        Ok(())
+        writeln!(out, "every goal met")
+            .and_then(|()| out.flush())
+            .map_err(stdout_error)
     } else {
         Err(Error::Unmet(format!(
             "goals missed by {}",

@@ -198,6 +198,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
             args.sound_speed_cm_s, args.density_g_cm3, args.min_area_cm2
         ))
     })?;
+    let mut outs = output::Outputs::new(&[&args.area])?;
+    let spectrum = args.spectrum.as_deref().map(|p| outs.add(p)).transpose()?;
     let mut af = area_csv::read(&args.area)?;
     af.set_nasal_coupling_cm2(args.nasal_coupling_cm2)
         .map_err(|e| Error::Usage(format!("--nasal-coupling: {e}")))?;
@@ -206,14 +208,16 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let res = tf
         .resonances(&search)
         .map_err(|e| Error::Usage(e.to_string()))?;
-    if let Some(path) = &args.spectrum {
+    if let Some(id) = spectrum {
         let mut csv = String::from("f_hz,gain_db\n");
         for f in search.grid_hz() {
             // Writing to a String cannot fail.
             let _ = writeln!(csv, "{f},{:.4}", tf.gain_db(f));
         }
-        output::write_atomic(path, csv.as_bytes())?;
+        outs.write_all(id, csv.as_bytes())?;
     }
     out.write_all(report(&res).as_bytes())
-        .map_err(|e| Error::io("<stdout>", e))
+        .and_then(|()| out.flush())
+        .map_err(|e| Error::io("<stdout>", e))?;
+    outs.commit()
 }

@@ -96,12 +96,16 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
         text.push_str(&shrinkage(&free, &held));
         figures.extend(more);
     }
+    let mut outs = output::Outputs::new(&[])?;
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+        outs.make_dir(dir)?;
         for (name, fig) in &figures {
-            output::write_atomic(&dir.join(name), fig.svg.as_bytes())?;
+            let id = outs.add(&dir.join(name))?;
+            outs.write_all(id, fig.svg.as_bytes())?;
         }
     }
     out.write_all(text.as_bytes())
-        .map_err(|e| crate::Error::io("<stdout>", e))
+        .and_then(|()| out.flush())
+        .map_err(|e| crate::Error::io("<stdout>", e))?;
+    outs.commit()
 }

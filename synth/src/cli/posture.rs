@@ -235,6 +235,9 @@ pub fn report(plant: &Plant) -> Result<String> {
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let speaker = Speaker::generic_male();
     let cmd = command(args, &speaker)?;
+    let mut outs = output::Outputs::new(&[])?;
+    let area_out = args.area_out.as_deref().map(|p| outs.add(p)).transpose()?;
+    let plot_out = args.plot.as_deref().map(|p| outs.add(p)).transpose()?;
     let params = PlantParams::default();
     let mut plant = Plant::new(&speaker, params)
         .map_err(|e| Error::Internal(format!("the generic plant: {e}")))?;
@@ -250,14 +253,16 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
         Some(_) => Some(midsagittal::svg(&plant)?),
         None => None,
     };
-    if let Some(path) = &args.area_out {
-        output::write_atomic(path, area_csv::format(plant.area_function()).as_bytes())?;
+    if let Some(id) = area_out {
+        outs.write_all(id, area_csv::format(plant.area_function()).as_bytes())?;
     }
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        output::write_atomic(path, svg.as_bytes())?;
+    if let (Some(id), Some(svg)) = (plot_out, svg) {
+        outs.write_all(id, svg.as_bytes())?;
     }
     out.write_all(text.as_bytes())
-        .map_err(|e| Error::io("<stdout>", e))
+        .and_then(|()| out.flush())
+        .map_err(|e| Error::io("<stdout>", e))?;
+    outs.commit()
 }
 
 #[cfg(test)]

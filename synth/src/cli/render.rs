@@ -15,9 +15,9 @@
 //! a progress bar on stderr follows long renders. The score is read and checked before anything
 //! is rendered, and nothing is written unless the whole render succeeds.
 
-use crate::cli::vowel::FULL_SCALE_PA;
-use crate::engine::{self, EngineSettings, Rendering};
+use crate::engine::{self, EngineSettings};
 use crate::error::{Error, Result};
+use crate::output::FULL_SCALE_PA;
 use crate::{output, plots, score_file};
 use clap::Args as ClapArgs;
 use std::io::{IsTerminal, Write};
@@ -68,22 +68,7 @@ impl OutputArgs {
                 )));
             }
         };
-        if let Some(t) = &self.trace
-            && t == &self.output
-        {
-            return Err(Error::Usage(format!(
-                "--trace and -o name the same file, {}",
-                t.display()
-            )));
-        }
-        if let Some(d) = &self.plot
-            && (d == &self.output || Some(d) == self.trace.as_ref())
-        {
-            return Err(Error::Usage(format!(
-                "--plot names the directory {}, which is also an output file",
-                d.display()
-            )));
-        }
+        // Outputs that name one file are refused by `output::Outputs`, by identity.
         if let Some(t) = &self.plot_times {
             plots::parse_times_ms(t)?;
         }
@@ -137,15 +122,26 @@ impl Progress {
 }
 
 /// Renders `score` and writes the WAV (and the trace and plots) of `out`; `what` names the
-/// utterance in messages. The plot directory and instants are checked before the render.
+/// utterance in messages, `inputs` are the files it was read from (no output may be one). The
+/// outputs are checked and opened before the render and replaced together once all are
+/// complete ([`output::Outputs`]).
+///
+/// The WAV and the trace are written as they are made, so memory does not grow with the
+/// utterance, except with `--plot`, whose figures need every sample and trace row. A render
+/// louder than [`FULL_SCALE_PA`] is scaled down as a whole: the WAV already written is then
+/// rewound and the render run a second time (it is deterministic, so the samples are the same)
+/// to write it at the scale its peak asks for. A WAV on standard output or a device, where
+/// nothing can be rewound, always takes the two passes: the first only finds the peak.
 pub fn render_and_write<const G: usize, const B: usize>(
     score: &Score<G, B>,
     out: &OutputArgs,
     what: &str,
+    inputs: &[&Path],
 ) -> Result<()> {
     let settings = out.settings()?;
     // Refuse an over-long utterance before any work.
     let n = engine::rendered_samples(score, &settings)?;
+    let header = output::wav_header(n as u64, settings.sample_rate_hz)?;
     let rendered_s = n as f32 / settings.sample_rate_hz as f32;
     let times = out
         .plot_times
@@ -161,58 +157,130 @@ pub fn render_and_write<const G: usize, const B: usize>(
         )?),
         None => None,
     };
+    let mut outs = output::Outputs::new(inputs)?;
+    let wav = outs.add(&out.output)?;
+    let trace = out.trace.as_deref().map(|p| outs.add(p)).transpose()?;
+    if let Some(dir) = &out.plot {
+        outs.check_folder(dir)?;
+    }
+    // With plots, everything is kept for the figures and the WAV written at the end.
+    let keep = job.is_some();
+    let stream_wav = !keep && !outs.is_direct(wav);
+    if stream_wav {
+        outs.write_all(wav, &header)?;
+    }
+    let mut kept = keep.then(|| Vec::with_capacity(n));
+    let mut kept_rows: Vec<Vec<f32>> = Vec::new();
+    let mut kept_columns: Vec<String> = Vec::new();
+    let mut peak = 0.0f32;
+    let mut first = true;
     let mut bar = Progress::new(&format!("rendering {what}"));
-    let rendering = engine::render_observed(
+    let rendered = engine::render_streamed(
         score,
         &settings,
-        out.trace.is_some() || job.is_some(),
-        &mut |s| {
-            if let Some(j) = job.as_mut() {
-                j.observe(s)
+        trace.is_some() || keep,
+        &mut |f| {
+            peak = f.samples.iter().fold(peak, |m, &p| m.max(p.abs()));
+            if let Some(row) = f.trace_row {
+                if let Some(t) = trace {
+                    let w = outs.writer(t);
+                    let r = if first {
+                        output::write_csv_header(w, f.columns)
+                            .and_then(|()| output::write_csv_row(w, row))
+                    } else {
+                        output::write_csv_row(w, row)
+                    };
+                    r.map_err(|e| outs.error(t, e))?;
+                }
+                if keep {
+                    if first {
+                        kept_columns = f.columns.to_vec();
+                    }
+                    kept_rows.push(row.to_vec());
+                }
             }
+            first = false;
+            if stream_wav {
+                write_pcm(&mut outs, wav, f.samples, 1.0 / FULL_SCALE_PA)?;
+            }
+            if let Some(k) = kept.as_mut() {
+                k.extend_from_slice(f.samples);
+            }
+            if let Some(j) = job.as_mut() {
+                j.observe(f.synth)
+            }
+            Ok(())
         },
         &mut |f| bar.update(f),
     );
     bar.finish();
-    let rendering = rendering?;
-    let plots = job.map(|j| j.finish(&rendering)).transpose()?;
-    write_outputs(&rendering, out, what)?;
-    if let Some(p) = plots
-        && let Err(e) = p.write()
-    {
-        // All or nothing: the WAV and trace go too.
-        let _ = std::fs::remove_file(&out.output);
-        if let Some(path) = &out.trace {
-            let _ = std::fs::remove_file(path);
+    rendered?;
+    if let Some(note) = output::scaling_note(what, peak) {
+        eprintln!("{note}");
+    }
+    if peak == 0.0 {
+        eprintln!("tractus: {what} is silent: {}", silence_reason(score));
+    }
+    let scale = output::wav_scale(peak);
+    if let Some(samples) = kept {
+        let rendering = engine::Rendering {
+            samples,
+            sample_rate_hz: settings.sample_rate_hz,
+            trace: Some(engine::Trace {
+                columns: kept_columns,
+                rows: kept_rows,
+            }),
+        };
+        outs.write_all(wav, &header)?;
+        write_pcm(&mut outs, wav, &rendering.samples, scale)?;
+        let plots = job.map(|j| j.finish(&rendering)).transpose()?;
+        if let (Some(p), Some(dir)) = (plots, &out.plot) {
+            outs.make_dir(dir)?;
+            for (name, fig) in &p.files {
+                let id = outs.add(&dir.join(name))?;
+                outs.write_all(id, fig.svg.as_bytes())?;
+            }
         }
-        return Err(e);
+    } else if !stream_wav || scale != 1.0 / FULL_SCALE_PA {
+        // The second pass, at the scale the peak asks for.
+        if stream_wav {
+            outs.rewind(wav)?;
+        }
+        outs.write_all(wav, &header)?;
+        engine::render_streamed(
+            score,
+            &settings,
+            false,
+            &mut |f| write_pcm(&mut outs, wav, f.samples, scale),
+            &mut |_| {},
+        )?;
+    }
+    outs.commit()
+}
+
+/// Writes `samples` (Pa) times `scale` as 16-bit PCM to output `id`.
+fn write_pcm(
+    outs: &mut output::Outputs,
+    id: output::OutputId,
+    samples: &[f32],
+    scale: f32,
+) -> Result<()> {
+    let mut bytes = [0u8; 512];
+    for chunk in samples.chunks(bytes.len() / 2) {
+        for (b, &p) in bytes.chunks_exact_mut(2).zip(chunk) {
+            b.copy_from_slice(&output::pcm16(p * scale).to_le_bytes());
+        }
+        outs.write_all(id, &bytes[..2 * chunk.len()])?;
     }
     Ok(())
 }
 
-fn write_outputs(r: &Rendering, out: &OutputArgs, what: &str) -> Result<()> {
-    let peak = r.samples.iter().fold(0.0f32, |m, &p| m.max(p.abs()));
-    let scale = if peak > FULL_SCALE_PA {
-        eprintln!(
-            "tractus: {what} peaks at {peak:.3} Pa, above the {FULL_SCALE_PA} Pa full scale; \
-             scaled down by {:.1} dB",
-            20.0 * (peak / FULL_SCALE_PA).log10()
-        );
-        1.0 / peak
-    } else {
-        1.0 / FULL_SCALE_PA
-    };
-    let samples: Vec<f32> = r.samples.iter().map(|p| p * scale).collect();
-    if let (Some(path), Some(trace)) = (&out.trace, &r.trace) {
-        output::write_atomic(path, trace.to_csv().as_bytes())?;
-    }
-    if let Err(e) = output::write_wav(&out.output, &samples, r.sample_rate_hz) {
-        if let Some(path) = &out.trace {
-            let _ = std::fs::remove_file(path);
-        }
-        return Err(e);
-    }
-    Ok(())
+/// Why a render of `score` made no sound at all.
+fn silence_reason<const G: usize, const B: usize>(score: &Score<G, B>) -> String {
+    let _ = score;
+    "no air flowed (the lung pressure is 0 throughout, or the tract or glottis is closed the \
+     whole time)"
+        .to_string()
 }
 
 /// Runs `tractus render`.
@@ -220,7 +288,7 @@ pub fn run(args: &Args) -> Result<()> {
     args.out.settings()?;
     let score = score_file::read_score(&args.score, &LIBRARY)?;
     let name = display_name(&args.score);
-    render_and_write(&*score, &args.out, &name)
+    render_and_write(&*score, &args.out, &name, &[&args.score])
 }
 
 fn display_name(p: &Path) -> String {

@@ -31,5 +31,5 @@ pub fn run(args: &Args) -> Result<()> {
     args.out.settings()?;
     let text = args.phonemes.join(" ");
     let score = phonemes::score(&text, &LIBRARY)?;
-    render_and_write(&*score, &args.out, &format!("[{text}]"))
+    render_and_write(&*score, &args.out, &format!("[{text}]"), &[])
 }

@@ -6,19 +6,17 @@
 //! `--source aerodynamic` drives the glottal flow by the pressure across the glottis instead,
 //! with source–tract interaction, which raises F1 of vowels with a narrow epilarynx.
 //!
-//! WAV scale: full scale is [`FULL_SCALE_PA`] of sound pressure at 1 m; a louder render is scaled
+//! WAV scale: full scale is [`FULL_SCALE_PA`](output::FULL_SCALE_PA) of sound pressure at 1 m; a louder render is scaled
 //! down to fit, and the command says so on stderr.
 
 use super::in_range;
+use crate::area_csv;
 use crate::error::{Error, Result};
+use crate::output;
 use crate::vowel::{VowelSettings, render};
-use crate::{area_csv, output};
 use clap::{Args as ClapArgs, ValueEnum};
 use std::path::PathBuf;
 use tractus_acoustics::SourceMode;
-
-/// Sound pressure at 1 m that maps to WAV full scale, Pa.
-pub const FULL_SCALE_PA: f32 = 0.5;
 
 /// The glottal source.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -120,18 +118,37 @@ impl Args {
 pub fn run(args: &Args) -> Result<()> {
     let settings = args.settings()?;
     let tract = area_csv::read(&args.area)?;
+    let mut outs = output::Outputs::new(&[&args.area])?;
+    let wav = outs.add(&args.output)?;
     let pressure = render(&tract, &settings).map_err(|e| Error::Internal(e.to_string()))?;
-    let peak = pressure.iter().fold(0.0f32, |m, &p| m.max(p.abs()));
-    let scale = if peak > FULL_SCALE_PA {
+    let peak = output::peak_pa(&pressure);
+    if let Some(note) = output::scaling_note("the vowel", peak) {
+        eprintln!("{note}");
+    }
+    if peak == 0.0 {
         eprintln!(
-            "tractus: the vowel peaks at {peak:.3} Pa, above the {FULL_SCALE_PA} Pa full scale; \
-             scaled down by {:.1} dB",
-            20.0 * (peak / FULL_SCALE_PA).log10()
+            "tractus: the vowel is silent: {}",
+            silence_reason(&tract, &settings)
         );
-        1.0 / peak
-    } else {
-        1.0 / FULL_SCALE_PA
-    };
+    }
+    let scale = output::wav_scale(peak);
     let samples: Vec<f32> = pressure.iter().map(|p| p * scale).collect();
-    output::write_wav(&args.output, &samples, settings.sample_rate_hz)
+    outs.write_all(wav, &output::wav_bytes(&samples, settings.sample_rate_hz)?)?;
+    outs.commit()
+}
+
+/// Why a vowel rendered to silence.
+fn silence_reason(tract: &tractus_core::AreaFunction, settings: &VowelSettings) -> String {
+    if settings.lung_pressure_pa == 0.0 {
+        "--lung-pressure is 0 Pa, so no air flows through the glottis".into()
+    } else if tract.areas_cm2().iter().all(|&a| a <= 0.0) {
+        "every section of the area function has area 0, so the tract is closed".into()
+    } else if tract.areas_cm2().last().is_some_and(|&a| a <= 0.0) {
+        "the last section (the lips) has area 0, so nothing is radiated".into()
+    } else {
+        format!(
+            "no sound reached the lips (lung pressure {} Pa)",
+            settings.lung_pressure_pa
+        )
+    }
 }

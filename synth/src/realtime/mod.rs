@@ -41,9 +41,9 @@
 #[cfg(feature = "audio")]
 pub mod device;
 
-use crate::cli::vowel::FULL_SCALE_PA;
 use crate::engine::{self, EngineSettings};
 use crate::error::{Error, Result};
+use crate::output::FULL_SCALE_PA;
 use crate::score_file::{self, HostScore};
 use heapless::Deque;
 use heapless::spsc::{Consumer, Producer, Queue};
