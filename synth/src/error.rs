@@ -81,5 +81,34 @@ impl Error {
     }
 }
 
+/// `text` with every control character but the newline (ESC, BEL, CR, DEL, the C1 controls, …)
+/// written as an escape such as `\u{1b}`, so that a name or a phoneme taken from the input
+/// cannot drive the terminal the message is printed on.
+pub fn escape_controls(text: &str) -> String {
+    let escaped = |c: char| c.is_control() && c != '\n';
+    if !text.chars().any(escaped) {
+        return text.to_owned();
+    }
+    let mut s = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if escaped(c) {
+            s.extend(c.escape_default());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
 /// Result with the host's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn control_characters_are_escaped() {
+        let e = super::escape_controls("tier `\u{1b}]0;x\u{7}` at line 3\nnext");
+        assert_eq!(e, "tier `\\u{1b}]0;x\\u{7}` at line 3\nnext");
+        assert_eq!(super::escape_controls("ɑkɑ"), "ɑkɑ");
+    }
+}

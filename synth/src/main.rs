@@ -68,7 +68,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("tractus: {e}");
+            eprintln!(
+                "tractus: {}",
+                tractus_synth::error::escape_controls(&e.to_string())
+            );
             ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
         }
     }

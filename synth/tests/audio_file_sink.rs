@@ -283,3 +283,100 @@ fn tractus_live_speaks_the_commands_it_reads() {
         rms(&iki)
     );
 }
+
+/// Runs `tractus live` on the file sink with `input` on stdin; returns its stderr and the left
+/// channel of what reached the device. `during` runs while stdin is still open (all of the
+/// input written), with the child's process id.
+fn live_session(test: &str, input: &[u8], during: impl FnOnce(u32)) -> (String, Vec<f32>) {
+    use std::io::Write;
+    let dir = scratch_dir(test);
+    let sink = dir.join("out.raw");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tractus"))
+        .args(["live", "--rate", "22050", "--buffer", "128"])
+        .env("ALSA_CONFIG_PATH", audio::sink_config())
+        .env(audio::SINK_FILE_VAR, &sink)
+        .stdin(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(input).unwrap();
+    during(child.id());
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{stderr}");
+    let report = stderr.lines().last().unwrap_or_default();
+    assert!(
+        report.contains(" underruns reported"),
+        "no final report: {stderr}"
+    );
+    let x = read_f32(&sink);
+    (stderr, x.iter().step_by(2).copied().collect())
+}
+
+/// Row 6: a line of invalid UTF-8 gets a numbered error, and what comes after it is said.
+#[test]
+fn live_survives_a_line_of_invalid_utf8() {
+    let (stderr, left) = live_session("live-utf8", b"say aka\n\xff\xfe\nsay iki\n", |_| {});
+    assert!(
+        stderr.contains("line 2: not UTF-8 text (byte 1 of the line); skipped"),
+        "{stderr}"
+    );
+    let aka = offline(&phonemes::score("aka", &LIBRARY).unwrap(), 22_050);
+    let iki = offline(&phonemes::score("iki", &LIBRARY).unwrap(), 22_050);
+    let first = left.iter().position(|v| *v != 0.0).expect("nothing said");
+    let last = left.iter().rposition(|v| *v != 0.0).unwrap();
+    // Both utterances were said: the sound spans at least their two lengths less the leading
+    // and trailing silence of each.
+    assert!(
+        last - first > aka.len() + iki.len() / 2,
+        "sound over {} samples; [aka] is {}, [iki] {}",
+        last - first,
+        aka.len(),
+        iki.len()
+    );
+}
+
+/// The peak resident memory of process `pid` so far, bytes (`VmHWM`).
+fn peak_rss_bytes(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    let kb: u64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    kb * 1024
+}
+
+/// Row 7: a line of 64 MiB is refused with its number while it is read, without being held:
+/// the process stays within 32 MiB, and the next line is carried out.
+#[test]
+fn live_refuses_an_overlong_line_without_holding_it() {
+    let mut input = b"say ".to_vec();
+    input.resize(64 << 20, b'a');
+    input.extend_from_slice(b"\nsay aka\n");
+    let mut peak = 0;
+    let (stderr, left) = live_session("live-long", &input, |pid| {
+        std::thread::sleep(Duration::from_millis(200));
+        peak = peak_rss_bytes(pid);
+    });
+    assert!(
+        stderr.contains("line 1: longer than 1048576 bytes; skipped"),
+        "{stderr}"
+    );
+    assert!(peak < 32 << 20, "peak resident memory {peak} bytes");
+    assert!(left.iter().any(|v| *v != 0.0), "[aka] after the long line");
+}
+
+/// Row 8: a burst of commands faster than the callback takes them is never dropped: the
+/// reader waits for room in the 16-slot queue, and no error is reported.
+#[test]
+fn live_waits_for_room_and_never_drops_a_command() {
+    let mut input = String::new();
+    for _ in 0..2000 {
+        input.push_str("f0 140\n");
+    }
+    input.push_str("say aka\nquit\n");
+    let (stderr, left) = live_session("live-burst", input.as_bytes(), |_| {});
+    assert!(!stderr.contains("error"), "{stderr}");
+    assert!(!stderr.contains("line "), "{stderr}");
+    assert!(left.iter().any(|v| *v != 0.0), "[aka] after the burst");
+}

@@ -14,7 +14,11 @@
 //!
 //! Blank lines and lines starting with `#` are skipped. A line that is not a command, or
 //! asks for something impossible, gets an error on stderr naming the line and the valid
-//! commands, and the stream goes on. At the end, the same report as `tractus play`.
+//! commands, and the stream goes on; so does a line that is not UTF-8 text, and one longer than
+//! [`MAX_LINE_BYTES`] (1 MiB), which is skipped as it is read, never held whole. Commands are
+//! never dropped: when the queue to the audio thread is full, reading waits for room
+//! (back-pressure), and gives up with an error only if the device has stopped asking for
+//! samples. At the end, whatever ended the session, the same report as `tractus play`.
 //!
 //! Like `play`, this needs the `audio` feature; without it, it says so and exits with code 2.
 
@@ -22,6 +26,65 @@ use crate::cli::play::DeviceArgs;
 use crate::error::Result;
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
+
+/// The longest line `live` reads, bytes (its newline not counted): 1 MiB.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// One line as [`read_line`] reads it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Line {
+    /// The line's bytes, without its newline (and a carriage return before it).
+    Text(Vec<u8>),
+    /// A line longer than the cap: its bytes were read and thrown away.
+    TooLong,
+}
+
+/// Reads the next line of `input` into at most `cap` bytes: `None` at the end of the input. A
+/// longer line is consumed to its end without being kept ([`Line::TooLong`]), so memory stays
+/// within `cap` whatever the input.
+pub fn read_line(input: &mut dyn std::io::BufRead, cap: usize) -> std::io::Result<Option<Line>> {
+    let mut line = Vec::new();
+    let mut too_long = false;
+    let mut any = false;
+    loop {
+        let buf = match input.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if buf.is_empty() {
+            break;
+        }
+        any = true;
+        let (chunk, done) = match buf.iter().position(|&b| b == b'\n') {
+            Some(i) => (&buf[..i], Some(i + 1)),
+            None => (buf, None),
+        };
+        if !too_long {
+            if line.len() + chunk.len() > cap {
+                too_long = true;
+                line = Vec::new();
+            } else {
+                line.extend_from_slice(chunk);
+            }
+        }
+        let used = done.unwrap_or(buf.len());
+        input.consume(used);
+        if done.is_some() {
+            break;
+        }
+    }
+    if !any {
+        return Ok(None);
+    }
+    if too_long {
+        return Ok(Some(Line::TooLong));
+    }
+    if line.last() == Some(&b'\r') {
+        line.pop();
+    }
+    Ok(Some(Line::Text(line)))
+}
 
 /// The commands, for messages.
 pub const COMMANDS: &str = "say PHONEMES, score FILE, posture NAME, f0 HZ, f0 off, pause, \
@@ -122,7 +185,7 @@ pub fn run(_args: &Args) -> Result<()> {
 pub fn run(args: &Args) -> Result<()> {
     use crate::engine::EngineSettings;
     use crate::realtime::{self, device::Output};
-    use std::io::{BufRead, IsTerminal};
+    use std::io::IsTerminal;
 
     let request = args.device.request()?;
     let output = Output::open_default(&request)?;
@@ -136,21 +199,52 @@ pub fn run(args: &Args) -> Result<()> {
         eprintln!("tractus live on {output}\ncommands: {COMMANDS}");
     }
     let playing = output.start(renderer)?;
-    for (i, line) in stdin.lock().lines().enumerate() {
-        let line = line.map_err(|e| crate::error::Error::io("<stdin>", e))?;
-        match parse(&line) {
-            Ok(LiveCommand::Quit) => break,
-            Ok(LiveCommand::Help) => eprintln!("commands: {COMMANDS}"),
-            Ok(c) => {
-                if let Err(e) = execute(&mut controls, c) {
-                    eprintln!("tractus live: line {}: {e}", i + 1);
-                }
+    let mut input = stdin.lock();
+    let mut number = 0usize;
+    let ended: Result<()> = loop {
+        number += 1;
+        let text = match read_line(&mut input, MAX_LINE_BYTES) {
+            Ok(None) => break Ok(()),
+            Ok(Some(Line::TooLong)) => {
+                eprintln!(
+                    "tractus live: line {number}: longer than {MAX_LINE_BYTES} bytes; skipped"
+                );
+                continue;
             }
-            Err(e) => eprintln!("tractus live: line {}: {e}", i + 1),
+            Ok(Some(Line::Text(bytes))) => match String::from_utf8(bytes) {
+                Ok(text) => text,
+                Err(e) => {
+                    eprintln!(
+                        "tractus live: line {number}: not UTF-8 text (byte {} of the line); \
+                         skipped",
+                        e.utf8_error().valid_up_to() + 1
+                    );
+                    continue;
+                }
+            },
+            Err(e) => break Err(crate::error::Error::io("<stdin>", e)),
+        };
+        match parse(&text) {
+            Ok(LiveCommand::Quit) => break Ok(()),
+            Ok(LiveCommand::Help) => eprintln!("commands: {COMMANDS}"),
+            Ok(c) => match execute(&mut controls, c) {
+                Ok(()) => {}
+                // The device is gone: nothing more can be said.
+                Err(e @ crate::error::Error::Device(_)) => break Err(e),
+                Err(e) => eprintln!(
+                    "tractus live: line {number}: {}",
+                    crate::error::escape_controls(&e.to_string())
+                ),
+            },
+            Err(e) => eprintln!(
+                "tractus live: line {number}: {}",
+                crate::error::escape_controls(&e)
+            ),
         }
         controls.collect();
-    }
-    crate::cli::play::finish(controls, playing, settings.sample_rate_hz)
+    };
+    let finished = crate::cli::play::finish(controls, playing, settings.sample_rate_hz);
+    ended.and(finished)
 }
 
 /// Carries out one command (not `quit` or `help`).
@@ -173,6 +267,26 @@ fn execute(controls: &mut crate::realtime::Controls, c: LiveCommand) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lines_are_read_within_the_cap_and_a_long_one_is_skipped_whole() {
+        let text = b"say aka\r\n\xff\xfe\nxxxxxxxxxxxxxxxxxxxx\nf0 140";
+        // A reader that hands out 3 bytes at a time, as a pipe may.
+        let mut input = std::io::BufReader::with_capacity(3, &text[..]);
+        let mut lines = Vec::new();
+        while let Some(l) = read_line(&mut input, 8).unwrap() {
+            lines.push(l);
+        }
+        assert_eq!(
+            lines,
+            [
+                Line::Text(b"say aka".to_vec()),
+                Line::Text(vec![0xff, 0xfe]),
+                Line::TooLong,
+                Line::Text(b"f0 140".to_vec()),
+            ]
+        );
+    }
 
     #[test]
     fn commands_read_as_documented() {

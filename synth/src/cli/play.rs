@@ -137,15 +137,17 @@ pub fn finish(
 ) -> Result<()> {
     let stall = std::time::Duration::from_secs(2);
     let sent = controls.utterances_sent();
-    controls.wait_until(|s| s.utterances_ended >= sent, stall)?;
-    // Let the device play what it holds before the stream closes.
-    controls.drain(0.1, stall)?;
-    controls.stop()?;
-    controls.wait_until(|s| s.stopped, stall)?;
+    let waited = controls
+        .wait_until(|s| s.utterances_ended >= sent, stall)
+        // Let the device play what it holds before the stream closes.
+        .and_then(|()| controls.drain(0.1, stall))
+        .and_then(|()| controls.stop())
+        .and_then(|()| controls.wait_until(|s| s.stopped, stall));
     drop(playing);
     controls.collect();
+    // The report is printed whatever happened: it tells what the device went through.
     eprintln!("tractus: {}", report(&controls.stats(), sample_rate_hz));
-    Ok(())
+    waited
 }
 
 /// The end-of-stream line: what the device and the callback went through.

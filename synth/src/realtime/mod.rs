@@ -73,6 +73,9 @@ pub const MAX_SCORES_OUT: usize = MAX_QUEUED_UTTERANCES + 1;
 /// Score time after which a held posture is carried over onto itself, s, so that a hold lasts
 /// as long as the stream does (scores end at 600 s).
 const HOLD_RESTART_S: f64 = 300.0;
+/// How long the callback may go without being called before the control thread takes the device
+/// for stopped (while it waits for room in a queue).
+pub const STALL: Duration = Duration::from_secs(2);
 /// Samples synthesized at a time inside a callback.
 const CHUNK: usize = 256;
 
@@ -692,13 +695,34 @@ impl Controls {
         &self.stats
     }
 
+    /// Sends `c`, waiting for room while the queue is full (back-pressure): the callback takes
+    /// every waiting command at its start, so room comes within one callback. Fails only when
+    /// the callback has not run for [`STALL`] (the device has stopped).
     fn send(&mut self, c: Command) -> Result<()> {
-        self.commands.enqueue(c).map_err(|_| {
-            Error::Internal(format!(
-                "the audio callback has not taken the last {COMMAND_QUEUE} commands; \
-                 is the device still running?"
-            ))
-        })
+        let mut c = match self.commands.enqueue(c) {
+            Ok(()) => return Ok(()),
+            Err(c) => c,
+        };
+        let mut last = self.stats().callbacks;
+        let mut since = Instant::now();
+        loop {
+            std::thread::sleep(Duration::from_micros(500));
+            c = match self.commands.enqueue(c) {
+                Ok(()) => return Ok(()),
+                Err(c) => c,
+            };
+            let now = self.stats().callbacks;
+            if now != last {
+                last = now;
+                since = Instant::now();
+            } else if since.elapsed() > STALL {
+                return Err(Error::Device(format!(
+                    "the device has not asked for samples for {:.1} s, and {COMMAND_QUEUE} \
+                     commands wait for it; it has stopped",
+                    STALL.as_secs_f32()
+                )));
+            }
+        }
     }
 
     /// Frees the scores the renderer has sent back; returns how many.
@@ -717,9 +741,31 @@ impl Controls {
         self.collect();
         let samples = engine::rendered_samples(&*score, &self.settings)? as u64;
         if self.scores_out >= MAX_SCORES_OUT {
-            return Err(Error::Usage(format!(
-                "{MAX_SCORES_OUT} utterances are being said or waiting; wait for them, or `stop`"
-            )));
+            // Back-pressure: wait until the one being said ends and makes room, while the
+            // device runs. Paused, nothing ends, so waiting would never end.
+            if self.stats().paused {
+                return Err(Error::Usage(format!(
+                    "paused with {MAX_SCORES_OUT} utterances being said or waiting; `resume` \
+                     first, or `stop`"
+                )));
+            }
+            let room = MAX_SCORES_OUT - 1;
+            let ended = self.stats().utterances_ended;
+            self.wait_until(|s| s.utterances_ended > ended || s.paused, STALL)
+                .map_err(|_| {
+                    Error::Device(format!(
+                        "the device has not asked for samples for {:.1} s with {MAX_SCORES_OUT} \
+                         utterances waiting; it has stopped",
+                        STALL.as_secs_f32()
+                    ))
+                })?;
+            self.collect();
+            if self.scores_out > room {
+                return Err(Error::Usage(format!(
+                    "paused with {MAX_SCORES_OUT} utterances being said or waiting; `resume` \
+                     first, or `stop`"
+                )));
+            }
         }
         self.send(Command::Speak(Utterance { score, samples }))?;
         self.scores_out += 1;

@@ -249,19 +249,56 @@ fn the_controls_refuse_what_the_renderer_could_not_do() {
     for _ in 0..MAX_SCORES_OUT {
         c.speak(score("a")).unwrap();
     }
+    // A callback that never runs: waiting for room ends after STALL with a device error.
     let e = c.speak(score("a")).unwrap_err();
-    assert_eq!(e.exit_code(), 2);
-    assert!(e.to_string().contains("wait for them, or `stop`"), "{e}");
+    assert!(matches!(e, Error::Device(_)), "{e}");
+    assert!(e.to_string().contains("it has stopped"), "{e}");
     // The renderer takes them all: one said, the rest queued, nothing refused or lost.
     pull(&mut r, 100);
     let s = c.stats();
     assert_eq!((s.refused, s.lost_scores), (0, 0));
-    // The command queue itself is bounded: a callback that never runs stops taking commands.
+    // The command queue itself is bounded: a callback that never runs stops taking commands,
+    // and the sender says so once it has waited STALL.
     let (mut idle, _r) = channel(&settings()).unwrap();
     for _ in 0..COMMAND_QUEUE {
         idle.pause().unwrap();
     }
-    assert!(idle.pause().is_err());
+    let start = std::time::Instant::now();
+    let e = idle.pause().unwrap_err();
+    assert!(matches!(e, Error::Device(_)), "{e}");
+    assert!(start.elapsed() >= STALL);
+}
+
+/// Back-pressure: commands and utterances sent faster than the callback takes them all get
+/// through; the sender waits for room instead of failing.
+#[test]
+fn a_full_queue_waits_for_room_and_drops_nothing() {
+    let (mut c, mut r) = channel(&settings()).unwrap();
+    let run = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let audio = {
+        let run = run.clone();
+        std::thread::spawn(move || {
+            let mut buf = [0.0f32; 256];
+            while run.load(std::sync::atomic::Ordering::Relaxed) {
+                r.render(&mut buf, 1);
+                std::thread::sleep(std::time::Duration::from_micros(200));
+            }
+            r
+        })
+    };
+    for i in 0..500 {
+        c.set_f0(Some(100.0 + (i % 50) as f32)).unwrap();
+    }
+    // More utterances than may be out at once: each waits for the one before to end.
+    for _ in 0..MAX_SCORES_OUT + 3 {
+        c.speak(score("a")).unwrap();
+    }
+    c.hush().unwrap();
+    run.store(false, std::sync::atomic::Ordering::Relaxed);
+    let _r = audio.join().unwrap();
+    let s = c.stats();
+    assert_eq!((s.refused, s.lost_scores), (0, 0));
+    assert!(s.utterances_ended >= 3, "{s:?}");
 }
 
 #[test]
