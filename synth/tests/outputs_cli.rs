@@ -132,6 +132,9 @@ fn a_fifo_output_is_written_through_not_renamed_over() {
         "16000",
     ]);
     assert!(out.status.success(), "{out:?}");
+    // Checked before waiting for the reader: a FIFO renamed over is never opened.
+    let kind = std::fs::metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the FIFO was replaced by {kind:?}");
     let got = reader.join().unwrap();
     let file = dir.join("file.wav");
     let out = tractus(&[
@@ -144,7 +147,6 @@ fn a_fifo_output_is_written_through_not_renamed_over() {
     ]);
     assert!(out.status.success(), "{out:?}");
     assert!(got == read(&file), "the FIFO got the same WAV as the file");
-    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
     assert!(hidden_files(&dir).is_empty(), "{:?}", hidden_files(&dir));
 }
 
