@@ -103,9 +103,23 @@ pub fn parse(path: &Path, text: &str) -> Result<AreaFunction> {
     })
 }
 
-/// Reads an area-function CSV file.
+/// The largest area CSV read, bytes (64 KiB: [`MAX_SECTIONS`] rows need well under 4 KiB, the
+/// rest is room for comments). Larger files, and devices or FIFOs that run past it, are
+/// refused before they are read whole.
+pub const MAX_AREA_FILE_BYTES: u64 = 64 << 10;
+
+/// Reads an area-function CSV file (at most [`MAX_AREA_FILE_BYTES`]).
 pub fn read(path: &Path) -> Result<AreaFunction> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::score_file::read_capped(path, MAX_AREA_FILE_BYTES, "an area CSV")?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+        Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message: "the file is not UTF-8 text".into(),
+        }
+    })?;
     parse(path, &text)
 }
 

@@ -42,6 +42,67 @@ pub const MAX_GESTURES_PER_TIER: usize = 4096;
 /// Most breakpoints per contour a score file may hold.
 pub const MAX_BREAKPOINTS: usize = 8192;
 
+/// The largest score file read, bytes (4 MiB): room for every tier full of gestures and both
+/// contours full of breakpoints, pretty-printed as `tractus score` prints them (3.8 MiB in
+/// JSON, 2.4 MiB in TOML). A larger file is refused before it is read; so is anything that is
+/// not a regular file and runs past it (a FIFO, a link to `/dev/zero`). The TOML parser holds
+/// about 50 bytes per byte of text while it parses, so a file at the cap needs about 200 MB.
+pub const MAX_SCORE_FILE_BYTES: u64 = 4 << 20;
+
+/// The bytes of the file at `path`, at most `cap` of them: a regular file larger than `cap` is
+/// refused by its size before anything is read; another kind of file (a FIFO, a device) is
+/// read until it ends or passes `cap`, which is refused. `what` names the kind of file in the
+/// message (`a score file`).
+pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let too_large = |size: &str| {
+        Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::FileTooLarge,
+                format!(
+                    "{size}; {what} may have at most {cap} bytes ({})",
+                    binary_size(cap)
+                ),
+            ),
+        )
+    };
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let meta = file.metadata().map_err(|e| Error::io(path, e))?;
+    if meta.is_dir() {
+        return Err(Error::io(
+            path,
+            std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a folder, not a file"),
+        ));
+    }
+    if meta.is_file() && meta.len() > cap {
+        return Err(too_large(&format!("{} bytes", meta.len())));
+    }
+    let mut bytes = Vec::with_capacity(if meta.is_file() {
+        meta.len() as usize
+    } else {
+        0
+    });
+    file.take(cap + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > cap {
+        return Err(too_large(&format!(
+            "more than {cap} bytes (not a regular file)"
+        )));
+    }
+    Ok(bytes)
+}
+
+/// `bytes` in KiB or MiB, for messages.
+fn binary_size(bytes: u64) -> String {
+    if bytes >= 1 << 20 {
+        format!("{} MiB", bytes as f64 / f64::from(1 << 20))
+    } else {
+        format!("{} KiB", bytes as f64 / 1024.0)
+    }
+}
+
 /// The score the host reads and writes: room for [`MAX_GESTURES_PER_TIER`] gestures per tier
 /// and [`MAX_BREAKPOINTS`] breakpoints per contour (about 720 KiB; keep it boxed).
 pub type HostScore = Score<MAX_GESTURES_PER_TIER, MAX_BREAKPOINTS>;
@@ -102,7 +163,7 @@ pub fn read_score<L: PostureNames + ?Sized>(path: &Path, lib: &L) -> Result<Box<
             "a score file must be named *.json or *.toml, so that its format is known".into(),
         ));
     };
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = read_capped(path, MAX_SCORE_FILE_BYTES, "a score file")?;
     let text = match String::from_utf8(bytes) {
         Ok(text) => text,
         Err(e) => {

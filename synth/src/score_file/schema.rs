@@ -146,9 +146,14 @@ impl<'de> Deserialize<'de> for TierDocs {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<TierDocs, A::Error> {
                 let mut docs = TierDocs::default();
+                // Names seen, for a check that stays linear in the number of tiers.
+                let mut seen = std::collections::HashSet::new();
                 while let Some(name) = map.next_key::<String>()? {
-                    if docs.0.iter().any(|(n, _)| *n == name) {
-                        return Err(de::Error::custom(format!("tier `{name}` appears twice")));
+                    if !seen.insert(name.clone()) {
+                        return Err(de::Error::custom(format!(
+                            "tier {} appears twice",
+                            super::quoted(&name)
+                        )));
                     }
                     let gestures = map.next_value_seed(ListOfTables(PhantomData))?;
                     docs.0.push((name, gestures));
