@@ -120,9 +120,14 @@ pub fn spectrogram(x: &[f32], fs_hz: u32, cfg: &StftConfig) -> Result<Spectrogra
             cfg.window_s
         )));
     }
-    if !ok(cfg.hop_s, 1.0 / fs, 1.0) || !(1..=64).contains(&cfg.pad) {
+    // A hop may be as long as the signal (one frame per hop still covers it, sparsely): a plot
+    // of a long utterance draws a bounded number of frames with a hop over 1 s.
+    let duration_s = x.len() as f64 / fs;
+    let max_hop_s = duration_s.max(1.0);
+    if !ok(cfg.hop_s, 1.0 / fs, max_hop_s) || !(1..=64).contains(&cfg.pad) {
         return Err(Error::Usage(format!(
-            "STFT hop {} s (one sample to 1 s) or padding {} (1 to 64) out of range",
+            "STFT hop {} s (one sample to the signal's duration or 1 s, whichever is longer) \
+             or padding {} (1 to 64) out of range",
             cfg.hop_s, cfg.pad
         )));
     }
@@ -130,7 +135,6 @@ pub fn spectrogram(x: &[f32], fs_hz: u32, cfg: &StftConfig) -> Result<Spectrogra
     let fft_len = (n * cfg.pad).next_power_of_two();
     let w = hann(n);
     let gain: f64 = w.iter().sum();
-    let duration_s = x.len() as f64 / fs;
     let frames = (duration_s / cfg.hop_s).floor() as usize + 1;
     let mut times_s = Vec::with_capacity(frames);
     let mut power_db = Vec::with_capacity(frames);
@@ -246,5 +250,24 @@ mod tests {
             ..StftConfig::default()
         };
         assert!(spectrogram(&[0.0; 10], 16_000, &bad).is_err());
+    }
+
+    #[test]
+    fn a_hop_over_one_second_for_a_long_signal_is_accepted() {
+        // 260 s at 1 kHz, the hop a 250-frame plot asks for: 1.04 s.
+        let fs = 1000;
+        let x: Vec<f32> = (0..260 * fs)
+            .map(|i| ((i % 7) as f32 - 3.0) * 0.1)
+            .collect();
+        let cfg = StftConfig {
+            window_s: 0.01,
+            hop_s: 260.0 / 250.0,
+            ..StftConfig::default()
+        };
+        let spec = spectrogram(&x, fs as u32, &cfg).unwrap();
+        assert_eq!(spec.times_s.len(), 251);
+        // Still refused: a hop longer than both the signal and 1 s.
+        let short = vec![0.0f32; 500];
+        assert!(spectrogram(&short, fs as u32, &StftConfig { hop_s: 1.5, ..cfg }).is_err());
     }
 }

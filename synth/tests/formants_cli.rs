@@ -194,3 +194,28 @@ fn a_failed_run_leaves_no_spectrum_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(!spectrum.exists());
 }
+
+/// Row 12: a tract with no resonance in the search range (0.035 cm long, or sound at 10³⁰ cm/s)
+/// is refused with its length and its quarter-wave resonance, not printed as `F1=nan`.
+#[test]
+fn an_impossible_tract_is_refused_not_printed_as_nan() {
+    let dir = scratch_dir("impossible");
+    let tiny = write(&dir, "tiny.csv", &tube_csv(35, 0.001, 3.0));
+    assert_refused(
+        &["formants", tiny.to_str().unwrap()],
+        &[
+            "tiny.csv: no resonance between 20 and",
+            "the tract is 0.035 cm long",
+            "near 250000 Hz",
+        ],
+    );
+    let tube = write(&dir, "tube.csv", &tube_csv(20, 0.875, 3.0));
+    assert_refused(
+        &["formants", tube.to_str().unwrap(), "--sound-speed", "1e30"],
+        &["no resonance", "the tract is 17.500 cm long"],
+    );
+    // A formant above --max-freq alone still prints as nan, as documented.
+    let out = tractus(&["formants", tube.to_str().unwrap(), "--max-freq", "600"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("F2=nan"));
+}

@@ -5,6 +5,7 @@
 mod cli;
 
 use cli::{BAD_AREA_CSVS, assert_refused, scratch_dir, tractus, tube_csv, write};
+use std::path::Path;
 
 #[test]
 fn writes_a_mono_16_bit_wav_of_the_requested_length_at_every_rate() {
@@ -138,4 +139,25 @@ fn bad_input_is_refused_without_a_wav() {
         &["vowel", ok, "-o", nowhere.to_str().unwrap()],
         &["out.wav"],
     );
+}
+
+/// Row 9: `--return-phase 5`, the documented maximum, is accepted (5 ms was turned into
+/// 0.005000000237 s by multiplying by an f32 1e-3, above the glottis's 0.005 s bound).
+#[test]
+fn the_largest_documented_return_phase_is_accepted() {
+    let dir = cli::scratch_dir("vowel-return-phase");
+    let area = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/area/uniform.csv");
+    let wav = dir.join("v.wav");
+    let out = cli::tractus(&[
+        "vowel",
+        area.to_str().unwrap(),
+        "-o",
+        wav.to_str().unwrap(),
+        "--return-phase",
+        "5",
+        "--duration",
+        "0.1",
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    assert!(wav.exists());
 }

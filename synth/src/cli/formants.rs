@@ -10,7 +10,9 @@
 //! ```
 //!
 //! A formant that does not exist below `--max-freq` (or a bandwidth that cannot be measured)
-//! prints as `nan`. With the velopharyngeal port open a third line lists the antiresonances,
+//! prints as `nan`; a tract with no resonance at all in the search range (one 0.035 cm long,
+//! or a sound speed of 10³⁰ cm/s) is refused with its length and the quarter-wave resonance it
+//! would have. With the velopharyngeal port open a third line lists the antiresonances,
 //! `Z1=... Z2=...`. `--spectrum OUT.csv` also writes the gain `20·log10|U_out/U_glottis|` on the
 //! search grid as `f_hz,gain_db`.
 
@@ -208,6 +210,21 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let res = tf
         .resonances(&search)
         .map_err(|e| Error::Usage(e.to_string()))?;
+    if res.formants().is_empty() {
+        // Not even F1 below the search's top: a tract far from a vocal tract (or air far from
+        // air). A uniform tube closed at the glottis resonates first at c/4L.
+        let length_cm = af.total_length_cm() as f64;
+        let quarter_wave_hz = args.sound_speed_cm_s / (4.0 * length_cm);
+        return Err(Error::Usage(format!(
+            "{}: no resonance between {} and {} Hz: the tract is {length_cm:.3} cm long, and at \
+             {} cm/s a uniform tube that long first resonates near {quarter_wave_hz:.0} Hz \
+             (a vocal tract is about 10 to 25 cm long, at about 35 000 cm/s)",
+            args.area.display(),
+            search.f_min_hz,
+            search.f_max_hz,
+            args.sound_speed_cm_s
+        )));
+    }
     if let Some(id) = spectrum {
         let mut csv = String::from("f_hz,gain_db\n");
         for f in search.grid_hz() {

@@ -109,7 +109,9 @@ impl Args {
                 Source::Aerodynamic => SourceMode::Aerodynamic,
             },
             open_quotient: self.open_quotient,
-            return_phase_s: 1e-3 * self.return_phase_ms,
+            // Divided, not multiplied by 1e-3: the quotient is correctly rounded, so 5 ms is
+            // exactly the 0.005 s the glottis accepts.
+            return_phase_s: self.return_phase_ms / 1000.0,
         })
     }
 }
