@@ -215,3 +215,32 @@ fn bad_input_is_refused_without_output() {
         name.ends_with(".json")
     }));
 }
+
+/// Row 16: a score with a 1 ms tongue-tip transition into `l`, at 800 Pa and at 3000 Pa of lung
+/// pressure, renders within full scale: no click that would scale the whole file down.
+#[test]
+fn a_one_millisecond_tongue_tip_transition_does_not_click() {
+    let dir = cli::scratch_dir("click");
+    for pa in [800.0, 3000.0] {
+        let score = cli::write(
+            &dir,
+            "l.json",
+            &format!(
+                r#"{{"tiers": {{"vowel": [{{"start_s": 0.0, "end_s": 0.6, "target": "a", "transition_s": 0.05}}],
+                    "tongue_tip": [{{"start_s": 0.2, "end_s": 0.4, "target": "l", "transition_s": 0.001}}]}},
+                  "f0_hz": [{{"t_s": 0.0, "value": 120.0}}],
+                  "lung_pressure_pa": [{{"t_s": 0.0, "value": 0.0}}, {{"t_s": 0.05, "value": {pa}}}]}}"#
+            ),
+        );
+        let wav = dir.join("l.wav");
+        let out = cli::tractus(&[
+            "render",
+            score.to_str().unwrap(),
+            "-o",
+            wav.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{stderr}");
+        assert!(!stderr.contains("scaled down"), "{pa} Pa: {stderr}");
+    }
+}
