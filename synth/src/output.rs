@@ -52,6 +52,11 @@ pub fn peak_pa(samples: &[f32]) -> f32 {
     samples.iter().fold(0.0f32, |m, &p| m.max(p.abs()))
 }
 
+/// Whether a render that peaks at `peak_pa` is all zeros in 16-bit PCM.
+pub fn is_silent(peak_pa: f32) -> bool {
+    pcm16(peak_pa * wav_scale(peak_pa)) == 0
+}
+
 /// The warning for a render of `what` that peaks at `peak_pa`, above full scale, or `None`.
 pub fn scaling_note(what: &str, peak_pa: f32) -> Option<String> {
     (peak_pa > FULL_SCALE_PA).then(|| {

@@ -72,13 +72,12 @@ impl DeviceArgs {
 
 /// Arguments of `tractus play`.
 #[derive(Clone, Debug, ClapArgs)]
+// One of the two is needed; without either, clap's message names both (`<SCORE|--say
+// <PHONEMES>...>`).
+#[command(group = clap::ArgGroup::new("utterance").required(true).args(["score", "say"]))]
 pub struct Args {
     /// The gestural score, `.json` or `.toml`.
-    #[arg(
-        value_name = "SCORE",
-        required_unless_present = "say",
-        conflicts_with = "say"
-    )]
+    #[arg(value_name = "SCORE", conflicts_with = "say")]
     pub score: Option<PathBuf>,
     /// Play phonemes instead (as `tractus say` renders them), e.g. `--say aka`.
     #[arg(long, value_name = "PHONEMES", num_args = 1..)]

@@ -173,10 +173,9 @@ pub fn command(args: &Args, speaker: &Speaker) -> Result<MotorCommand> {
         "mm",
     )?;
     cmd.velum_cm2 = in_range("--velum", args.velum_cm2, ranges.velum_cm2, "cm²")?;
-    in_range("--settle", args.settle_s, [f32::MIN_POSITIVE, 10.0], "s")?;
-    if args.settle_s <= 0.0 {
+    if !(args.settle_s.is_finite() && args.settle_s > 0.0 && args.settle_s <= 10.0) {
         return Err(Error::Usage(format!(
-            "--settle {}: must be > 0 s",
+            "--settle {}: must be more than 0 and at most 10 s",
             args.settle_s
         )));
     }

@@ -218,7 +218,7 @@ pub fn render_and_write<const G: usize, const B: usize>(
     if let Some(note) = output::scaling_note(what, peak) {
         eprintln!("{note}");
     }
-    if peak == 0.0 {
+    if output::is_silent(peak) {
         eprintln!("tractus: {what} is silent: {}", silence_reason(score));
     }
     let scale = output::wav_scale(peak);
@@ -277,10 +277,13 @@ fn write_pcm(
 
 /// Why a render of `score` made no sound at all.
 fn silence_reason<const G: usize, const B: usize>(score: &Score<G, B>) -> String {
-    let _ = score;
-    "no air flowed (the lung pressure is 0 throughout, or the tract or glottis is closed the \
-     whole time)"
-        .to_string()
+    use tractus_core::score::Contour;
+    let lung = score.breakpoints(Contour::LungPressure);
+    if lung.is_empty() || lung.iter().all(|b| b.value <= 0.0) {
+        "the lung pressure is 0 Pa throughout (`lung_pressure_pa`), so no air flows".into()
+    } else {
+        "no sound reached the lips (the glottis or the tract stayed closed throughout)".into()
+    }
 }
 
 /// Runs `tractus render`.

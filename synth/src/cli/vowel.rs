@@ -127,7 +127,7 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(note) = output::scaling_note("the vowel", peak) {
         eprintln!("{note}");
     }
-    if peak == 0.0 {
+    if output::is_silent(peak) {
         eprintln!(
             "tractus: the vowel is silent: {}",
             silence_reason(&tract, &settings)
