@@ -93,13 +93,37 @@ pub fn parse(path: &Path, text: &str) -> Result<AreaFunction> {
         ));
     }
     AreaFunction::from_sections(&areas, &lengths, 0.0).map_err(|e| {
-        let line = match e {
-            AreaError::BadLength { index, .. }
-            | AreaError::BadArea { index, .. }
-            | AreaError::NonFinite { index } => lines_of_rows[index],
-            _ => 1,
+        // The core numbers sections from 0; here the line says where, and the section is
+        // counted from 1 at the glottis, as a reader of the file counts its rows.
+        let (line, message) = match e {
+            AreaError::BadLength { index, length_cm } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): length_cm {length_cm} must be more than 0 \
+                     and at most {} cm",
+                    index + 1,
+                    tractus_core::area::MAX_SECTION_LENGTH_CM
+                ),
+            ),
+            AreaError::BadArea { index, area_cm2 } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): area_cm2 {area_cm2} must be at least 0 and \
+                     at most {} cm²",
+                    index + 1,
+                    tractus_core::area::MAX_AREA_CM2
+                ),
+            ),
+            AreaError::NonFinite { index } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): values must be finite numbers",
+                    index + 1
+                ),
+            ),
+            _ => (1, e.to_string()),
         };
-        err(line, e.to_string())
+        err(line, message)
     })
 }
 
@@ -169,6 +193,13 @@ mod tests {
         let e = p("").unwrap_err();
         assert!(e.to_string().contains("empty file"));
         assert!(p("length_cm,area_cm2\n1,2,3\n").is_err());
+        // A section too long for the core: its line, and its number counted from 1.
+        let e = p("length_cm,area_cm2\n# a comment\n0.5,1\n\n99,1\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("t.csv:5: section 2 (from the glottis): length_cm 99"),
+            "{e}"
+        );
         assert_eq!(e.exit_code(), 2);
     }
 }
