@@ -105,3 +105,32 @@ fn play_without_arguments_mentions_say() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("--say"), "{stderr}");
 }
+
+/// JSON's missing NaN and infinities are named, and so is a TOML key given twice.
+#[test]
+fn nan_infinity_and_duplicate_toml_keys_are_named() {
+    let dir = scratch_dir("names");
+    for (name, text, needle) in [
+        (
+            "nan.json",
+            r#"{"tiers": {}, "f0_hz": [{"t_s": 0.0, "value": NaN}]}"#,
+            "`NaN` is not a JSON number",
+        ),
+        (
+            "inf.json",
+            r#"{"tiers": {}, "f0_hz": [{"t_s": 0.0, "value": -Infinity}]}"#,
+            "`Infinity` is not a JSON number",
+        ),
+        (
+            "dup.toml",
+            "[tiers]\nvowel = []\nvowel = []\n",
+            "dup.toml:3:1: duplicate key `vowel`",
+        ),
+    ] {
+        let path = write(&dir, name, text);
+        let out = tractus(&["score", "--file", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(needle), "{name}: {stderr}");
+    }
+}

@@ -210,7 +210,15 @@ pub fn parse_json<L: PostureNames + ?Sized>(
             serde_json::error::Category::Data => context_of(&locate::json_path_at(text, offset)),
             _ => None,
         };
-        let message = strip_json_position(&e.to_string());
+        let mut message = strip_json_position(&e.to_string());
+        // JSON has no NaN or infinities; say so when that is what stopped the parser.
+        let rest = text.get(offset..).unwrap_or("");
+        if let Some(word) = ["NaN", "-Infinity", "Infinity", "+Infinity", "-NaN"]
+            .into_iter()
+            .find(|w| rest.starts_with(w))
+        {
+            message = format!("{message}: `{word}` is not a JSON number; use a finite number");
+        }
         located_error(path, text, offset, context, message)
     })?;
     build(&doc, lib).map_err(|fault| fault.into_error(path, text, Format::Json))
@@ -227,13 +235,15 @@ pub fn parse_toml<L: PostureNames + ?Sized>(
     let doc = doc.map_err(|e| {
         let offset = e.span().map_or(0, |s| s.start);
         let context = context_of(&locate::toml_path_at(text, offset));
-        located_error(
-            path,
-            text,
-            offset,
-            context,
-            e.message().trim_end().to_owned(),
-        )
+        let mut message = e.message().trim_end().to_owned();
+        // Name the key a "duplicate key" is about: the text the span covers.
+        if message == "duplicate key"
+            && let Some(key) = e.span().and_then(|s| text.get(s)).map(str::trim)
+            && !key.is_empty()
+        {
+            message = format!("duplicate key {}", quoted(key));
+        }
+        located_error(path, text, offset, context, message)
     })?;
     build(&doc, lib).map_err(|fault| fault.into_error(path, text, Format::Toml))
 }
