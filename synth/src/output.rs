@@ -701,6 +701,24 @@ mod tests {
     }
 
     #[test]
+    fn a_rewound_output_holds_only_what_was_written_after() {
+        let dir = scratch("rewind");
+        let a = dir.join("a.wav");
+        let mut o = Outputs::new(&[]).unwrap();
+        let id = o.add(&a).unwrap();
+        o.write_all(id, b"first pass, longer").unwrap();
+        o.rewind(id).unwrap();
+        o.write_all(id, b"second").unwrap();
+        o.commit().unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"second");
+        let mut o = Outputs::new(&[]).unwrap();
+        let id = o.add(Path::new("-")).unwrap();
+        assert!(o.is_direct(id) && o.rewind(id).is_err());
+        drop(o);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn scale_is_full_scale_or_the_peak() {
         assert_eq!(wav_scale(0.1), 2.0);
         assert_eq!(wav_scale(FULL_SCALE_PA), 2.0);
