@@ -367,16 +367,29 @@ fn live_refuses_an_overlong_line_without_holding_it() {
 }
 
 /// Row 8: a burst of commands faster than the callback takes them is never dropped: the
-/// reader waits for room in the 16-slot queue, and no error is reported.
+/// reader waits for room in the 16-slot command queue and for room among the 9 utterances
+/// out at once, and no error is reported.
 #[test]
 fn live_waits_for_room_and_never_drops_a_command() {
     let mut input = String::new();
     for _ in 0..2000 {
         input.push_str("f0 140\n");
     }
-    input.push_str("say aka\nquit\n");
+    // More utterances than may be out at once (9): each waits for room.
+    for _ in 0..12 {
+        input.push_str("say aka\n");
+    }
+    input.push_str("quit\n");
     let (stderr, left) = live_session("live-burst", input.as_bytes(), |_| {});
     assert!(!stderr.contains("error"), "{stderr}");
     assert!(!stderr.contains("line "), "{stderr}");
-    assert!(left.iter().any(|v| *v != 0.0), "[aka] after the burst");
+    let aka = offline(&phonemes::score("aka", &LIBRARY).unwrap(), 22_050);
+    let first = left.iter().position(|v| *v != 0.0).expect("nothing said");
+    let last = left.iter().rposition(|v| *v != 0.0).unwrap();
+    assert!(
+        last - first > 11 * aka.len(),
+        "twelve [aka] said: sound over {} samples, [aka] is {}",
+        last - first,
+        aka.len()
+    );
 }
