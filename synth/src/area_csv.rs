@@ -93,19 +93,57 @@ pub fn parse(path: &Path, text: &str) -> Result<AreaFunction> {
         ));
     }
     AreaFunction::from_sections(&areas, &lengths, 0.0).map_err(|e| {
-        let line = match e {
-            AreaError::BadLength { index, .. }
-            | AreaError::BadArea { index, .. }
-            | AreaError::NonFinite { index } => lines_of_rows[index],
-            _ => 1,
+        // The core numbers sections from 0; here the line says where, and the section is
+        // counted from 1 at the glottis, as a reader of the file counts its rows.
+        let (line, message) = match e {
+            AreaError::BadLength { index, length_cm } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): length_cm {length_cm} must be more than 0 \
+                     and at most {} cm",
+                    index + 1,
+                    tractus_core::area::MAX_SECTION_LENGTH_CM
+                ),
+            ),
+            AreaError::BadArea { index, area_cm2 } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): area_cm2 {area_cm2} must be at least 0 and \
+                     at most {} cm²",
+                    index + 1,
+                    tractus_core::area::MAX_AREA_CM2
+                ),
+            ),
+            AreaError::NonFinite { index } => (
+                lines_of_rows[index],
+                format!(
+                    "section {} (from the glottis): values must be finite numbers",
+                    index + 1
+                ),
+            ),
+            _ => (1, e.to_string()),
         };
-        err(line, e.to_string())
+        err(line, message)
     })
 }
 
-/// Reads an area-function CSV file.
+/// The largest area CSV read, bytes (64 KiB: [`MAX_SECTIONS`] rows need well under 4 KiB, the
+/// rest is room for comments). Larger files, and devices or FIFOs that run past it, are
+/// refused before they are read whole.
+pub const MAX_AREA_FILE_BYTES: u64 = 64 << 10;
+
+/// Reads an area-function CSV file (at most [`MAX_AREA_FILE_BYTES`]).
 pub fn read(path: &Path) -> Result<AreaFunction> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::score_file::read_capped(path, MAX_AREA_FILE_BYTES, "an area CSV")?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
+        Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message: "the file is not UTF-8 text".into(),
+        }
+    })?;
     parse(path, &text)
 }
 
@@ -155,6 +193,13 @@ mod tests {
         let e = p("").unwrap_err();
         assert!(e.to_string().contains("empty file"));
         assert!(p("length_cm,area_cm2\n1,2,3\n").is_err());
+        // A section too long for the core: its line, and its number counted from 1.
+        let e = p("length_cm,area_cm2\n# a comment\n0.5,1\n\n99,1\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("t.csv:5: section 2 (from the glottis): length_cm 99"),
+            "{e}"
+        );
         assert_eq!(e.exit_code(), 2);
     }
 }

@@ -10,7 +10,9 @@
 //! ```
 //!
 //! A formant that does not exist below `--max-freq` (or a bandwidth that cannot be measured)
-//! prints as `nan`. With the velopharyngeal port open a third line lists the antiresonances,
+//! prints as `nan`; a tract with no resonance at all in the search range (one 0.035 cm long,
+//! or a sound speed of 10³⁰ cm/s) is refused with its length and the quarter-wave resonance it
+//! would have. With the velopharyngeal port open a third line lists the antiresonances,
 //! `Z1=... Z2=...`. `--spectrum OUT.csv` also writes the gain `20·log10|U_out/U_glottis|` on the
 //! search grid as `f_hz,gain_db`.
 
@@ -198,6 +200,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
             args.sound_speed_cm_s, args.density_g_cm3, args.min_area_cm2
         ))
     })?;
+    let mut outs = output::Outputs::new(&[&args.area])?;
+    let spectrum = args.spectrum.as_deref().map(|p| outs.add(p)).transpose()?;
     let mut af = area_csv::read(&args.area)?;
     af.set_nasal_coupling_cm2(args.nasal_coupling_cm2)
         .map_err(|e| Error::Usage(format!("--nasal-coupling: {e}")))?;
@@ -206,14 +210,31 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let res = tf
         .resonances(&search)
         .map_err(|e| Error::Usage(e.to_string()))?;
-    if let Some(path) = &args.spectrum {
+    if res.formants().is_empty() {
+        // Not even F1 below the search's top: a tract far from a vocal tract (or air far from
+        // air). A uniform tube closed at the glottis resonates first at c/4L.
+        let length_cm = af.total_length_cm() as f64;
+        let quarter_wave_hz = args.sound_speed_cm_s / (4.0 * length_cm);
+        return Err(Error::Usage(format!(
+            "{}: no resonance between {} and {} Hz: the tract is {length_cm:.3} cm long, and at \
+             {} cm/s a uniform tube that long first resonates near {quarter_wave_hz:.0} Hz \
+             (a vocal tract is about 10 to 25 cm long, at about 35 000 cm/s)",
+            args.area.display(),
+            search.f_min_hz,
+            search.f_max_hz,
+            args.sound_speed_cm_s
+        )));
+    }
+    if let Some(id) = spectrum {
         let mut csv = String::from("f_hz,gain_db\n");
         for f in search.grid_hz() {
             // Writing to a String cannot fail.
             let _ = writeln!(csv, "{f},{:.4}", tf.gain_db(f));
         }
-        output::write_atomic(path, csv.as_bytes())?;
+        outs.write_all(id, csv.as_bytes())?;
     }
     out.write_all(report(&res).as_bytes())
-        .map_err(|e| Error::io("<stdout>", e))
+        .and_then(|()| out.flush())
+        .map_err(|e| Error::io("<stdout>", e))?;
+    outs.commit()
 }

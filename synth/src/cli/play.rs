@@ -72,13 +72,12 @@ impl DeviceArgs {
 
 /// Arguments of `tractus play`.
 #[derive(Clone, Debug, ClapArgs)]
+// One of the two is needed; without either, clap's message names both (`<SCORE|--say
+// <PHONEMES>...>`).
+#[command(group = clap::ArgGroup::new("utterance").required(true).args(["score", "say"]))]
 pub struct Args {
     /// The gestural score, `.json` or `.toml`.
-    #[arg(
-        value_name = "SCORE",
-        required_unless_present = "say",
-        conflicts_with = "say"
-    )]
+    #[arg(value_name = "SCORE", conflicts_with = "say")]
     pub score: Option<PathBuf>,
     /// Play phonemes instead (as `tractus say` renders them), e.g. `--say aka`.
     #[arg(long, value_name = "PHONEMES", num_args = 1..)]
@@ -137,15 +136,17 @@ pub fn finish(
 ) -> Result<()> {
     let stall = std::time::Duration::from_secs(2);
     let sent = controls.utterances_sent();
-    controls.wait_until(|s| s.utterances_ended >= sent, stall)?;
-    // Let the device play what it holds before the stream closes.
-    controls.drain(0.1, stall)?;
-    controls.stop()?;
-    controls.wait_until(|s| s.stopped, stall)?;
+    let waited = controls
+        .wait_until(|s| s.utterances_ended >= sent, stall)
+        // Let the device play what it holds before the stream closes.
+        .and_then(|()| controls.drain(0.1, stall))
+        .and_then(|()| controls.stop())
+        .and_then(|()| controls.wait_until(|s| s.stopped, stall));
     drop(playing);
     controls.collect();
+    // The report is printed whatever happened: it tells what the device went through.
     eprintln!("tractus: {}", report(&controls.stats(), sample_rate_hz));
-    Ok(())
+    waited
 }
 
 /// The end-of-stream line: what the device and the callback went through.

@@ -173,10 +173,9 @@ pub fn command(args: &Args, speaker: &Speaker) -> Result<MotorCommand> {
         "mm",
     )?;
     cmd.velum_cm2 = in_range("--velum", args.velum_cm2, ranges.velum_cm2, "cm²")?;
-    in_range("--settle", args.settle_s, [f32::MIN_POSITIVE, 10.0], "s")?;
-    if args.settle_s <= 0.0 {
+    if !(args.settle_s.is_finite() && args.settle_s > 0.0 && args.settle_s <= 10.0) {
         return Err(Error::Usage(format!(
-            "--settle {}: must be > 0 s",
+            "--settle {}: must be more than 0 and at most 10 s",
             args.settle_s
         )));
     }
@@ -235,6 +234,9 @@ pub fn report(plant: &Plant) -> Result<String> {
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let speaker = Speaker::generic_male();
     let cmd = command(args, &speaker)?;
+    let mut outs = output::Outputs::new(&[])?;
+    let area_out = args.area_out.as_deref().map(|p| outs.add(p)).transpose()?;
+    let plot_out = args.plot.as_deref().map(|p| outs.add(p)).transpose()?;
     let params = PlantParams::default();
     let mut plant = Plant::new(&speaker, params)
         .map_err(|e| Error::Internal(format!("the generic plant: {e}")))?;
@@ -250,14 +252,16 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
         Some(_) => Some(midsagittal::svg(&plant)?),
         None => None,
     };
-    if let Some(path) = &args.area_out {
-        output::write_atomic(path, area_csv::format(plant.area_function()).as_bytes())?;
+    if let Some(id) = area_out {
+        outs.write_all(id, area_csv::format(plant.area_function()).as_bytes())?;
     }
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        output::write_atomic(path, svg.as_bytes())?;
+    if let (Some(id), Some(svg)) = (plot_out, svg) {
+        outs.write_all(id, svg.as_bytes())?;
     }
     out.write_all(text.as_bytes())
-        .map_err(|e| Error::io("<stdout>", e))
+        .and_then(|()| out.flush())
+        .map_err(|e| Error::io("<stdout>", e))?;
+    outs.commit()
 }
 
 #[cfg(test)]

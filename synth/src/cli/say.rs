@@ -60,5 +60,5 @@ pub fn run(args: &Args) -> Result<()> {
     let timing = args.tempo.timing()?;
     let text = args.phonemes.join(" ");
     let score = phonemes::score_with(&text, &timing, &LIBRARY)?;
-    render_and_write(&*score, &args.out, &format!("[{text}]"))
+    render_and_write(&*score, &args.out, &format!("[{text}]"), &[])
 }
