@@ -24,10 +24,12 @@
 //!    `max_bandwidth_hz` (600 Hz, like `measure_vowel.sh -b`) are dropped before numbering; the
 //!    rest, sorted by frequency, are F1, F2, ...
 //!
-//! Three entry points, all with caller-provided storage:
+//! Four entry points, all with caller-provided storage:
 //! - [`Lpc::analyze`]: one frame (the whole slice is the window);
 //! - [`Lpc::track`]: frames every `hop_s` (default 10 ms) over a signal, into a slice of
-//!   [`TrackFrame`];
+//!   [`TrackFrame`], each frame resampled on its own (no storage beyond the [`Lpc`]);
+//! - [`Lpc::track_resampled`]: the same frames from one resampling of the whole signal into a
+//!   caller's scratch, 2.5 times less resampling at the defaults;
 //! - [`Lpc::measure_vowel`]: the median of each formant over the frames whose centres lie in a
 //!   span, for a steady vowel.
 //!
@@ -174,6 +176,11 @@ pub enum LpcError {
         /// Frames the call would write.
         needed: usize,
     },
+    /// The scratch of [`Lpc::track_resampled`] is shorter than [`Lpc::track_scratch_len`].
+    ScratchTooShort {
+        /// Entries the call needs.
+        needed: usize,
+    },
     /// A span outside the signal or with `t1 < t0`, s.
     BadSpan,
     /// A NaN or infinite input sample, by index.
@@ -201,6 +208,12 @@ impl core::fmt::Display for LpcError {
             LpcError::FrameTooShort => write!(f, "the frame is too short for the LPC order"),
             LpcError::OutputTooShort { needed } => {
                 write!(f, "the output holds fewer than the {needed} frames needed")
+            }
+            LpcError::ScratchTooShort { needed } => {
+                write!(
+                    f,
+                    "the scratch holds fewer than the {needed} analysis samples needed"
+                )
             }
             LpcError::BadSpan => write!(f, "the analysis span lies outside the signal"),
             LpcError::NonFinite { index } => {
@@ -360,10 +373,9 @@ impl Lpc {
         }
     }
 
-    /// The kernel at `|u|` analysis samples.
+    /// The kernel at `x ≥ 0` table points (`KERNEL_STEPS` per analysis sample), interpolated.
     #[inline]
-    fn h(&self, u: f64) -> f64 {
-        let x = libm::fabs(u) * KERNEL_STEPS as f64;
+    fn kernel_at(&self, x: f64) -> f64 {
         let i = x as usize;
         if i + 1 >= KERNEL_LEN {
             return 0.0;
@@ -386,9 +398,13 @@ impl Lpc {
         }
         let lo = libm::fmax(lo, 0.0) as usize;
         let hi = (libm::fmin(hi, signal.len() as f64 - 1.0)) as usize;
+        // Table points per input sample: the kernel at (n − centre)/ratio analysis samples,
+        // without a division per tap.
+        let steps_per_input = KERNEL_STEPS as f64 / ratio;
         let mut acc = 0.0;
-        for (n, &x) in signal.iter().enumerate().take(hi + 1).skip(lo) {
-            acc += f64::from(x) * self.h((n as f64 - centre) / ratio);
+        for (n, &x) in signal[lo..=hi].iter().enumerate() {
+            let at = libm::fabs((lo + n) as f64 - centre) * steps_per_input;
+            acc += f64::from(x) * self.kernel_at(at);
         }
         acc / ratio
     }
@@ -583,6 +599,71 @@ impl Lpc {
             *frame = TrackFrame {
                 time_s,
                 formants: self.analyze_unchecked(signal, fs_hz, time_s)?,
+            };
+        }
+        Ok(needed)
+    }
+
+    /// The hop in analysis samples, when it is a whole number of them (10 ms at the default
+    /// 10 kHz: 100), so that every frame of [`Lpc::track`] lies on one grid of analysis samples.
+    fn hop_samples(&self) -> Option<usize> {
+        let step = self.cfg.hop_s * self.cfg.analysis_rate_hz();
+        let whole = libm::round(step);
+        (whole >= 1.0 && libm::fabs(step - whole) <= 1e-9 * whole).then_some(whole as usize)
+    }
+
+    /// Entries of the scratch that [`Lpc::track_resampled`] needs for `len` samples at `fs_hz`:
+    /// the analysis samples under every frame of [`Lpc::track`], on one grid (one tenth of `len`
+    /// and a frame at 44.1 kHz and the default 10 kHz), or 0 when no frame fits or the hop is
+    /// not a whole number of analysis samples.
+    pub fn track_scratch_len(&self, len: usize, fs_hz: u32) -> usize {
+        match (self.track_frames(len, fs_hz), self.hop_samples()) {
+            (0, _) | (_, None) => 0,
+            (frames, Some(step)) => (frames - 1) * step + self.cfg.window_samples() + 1,
+        }
+    }
+
+    /// [`Lpc::track`] with the signal resampled to the analysis rate once, into `scratch` (at
+    /// least [`Lpc::track_scratch_len`] entries), instead of once per frame: the 25 ms frames
+    /// every 10 ms overlap 2.5 times, and the band-limited resampling is most of the work. The
+    /// frames and their times are [`Lpc::track`]'s; each analysis sample is the same kernel sum
+    /// at the same instant, computed from the grid's origin instead of the frame's, so values
+    /// agree to rounding. When the hop is not a whole number of analysis samples the frames share
+    /// no grid, and this is [`Lpc::track`].
+    pub fn track_resampled(
+        &mut self,
+        signal: &[f32],
+        fs_hz: u32,
+        scratch: &mut [f64],
+        out: &mut [TrackFrame],
+    ) -> Result<usize, LpcError> {
+        let Some(step) = self.hop_samples() else {
+            return self.track(signal, fs_hz, out);
+        };
+        self.check_rate(fs_hz)?;
+        Self::check_finite(signal)?;
+        let needed = self.track_frames(signal.len(), fs_hz);
+        if out.len() < needed {
+            return Err(LpcError::OutputTooShort { needed });
+        }
+        let grid = self.track_scratch_len(signal.len(), fs_hz);
+        if scratch.len() < grid {
+            return Err(LpcError::ScratchTooShort { needed: grid });
+        }
+        let n = self.cfg.window_samples();
+        let (fs, fs_a) = (f64::from(fs_hz), self.cfg.analysis_rate_hz());
+        let (half, hop) = (0.5 * self.cfg.window_s, self.cfg.hop_s);
+        // The first frame's history sample, where `load_frame` puts it.
+        let origin_s = half - 0.5 * (n as f64 - 1.0) / fs_a - 1.0 / fs_a;
+        for (j, y) in scratch[..grid].iter_mut().enumerate() {
+            *y = self.resample_at(signal, fs, origin_s + j as f64 / fs_a);
+        }
+        for (k, frame) in out.iter_mut().enumerate().take(needed) {
+            let first = k * step;
+            self.frame[..=n].copy_from_slice(&scratch[first..=first + n]);
+            *frame = TrackFrame {
+                time_s: half + k as f64 * hop,
+                formants: self.formants_of_frame(n)?,
             };
         }
         Ok(needed)
@@ -922,6 +1003,58 @@ mod tests {
         }
         assert!((track[0].time_s - 0.0125).abs() < 1e-12);
         assert!((track[1].time_s - track[0].time_s - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn resampling_once_gives_the_frames_of_resampling_each_frame() {
+        let mut x = vowel(44_100, 110.0, &OPEN_VOWELS[0], true, 0.3);
+        x.extend(vowel(44_100, 110.0, &OPEN_VOWELS[1], true, 0.3));
+        let mut lpc = Lpc::new(Config::default()).unwrap();
+        let n = lpc.track_frames(x.len(), 44_100);
+        let mut each = vec![TrackFrame::default(); n];
+        let mut once = vec![TrackFrame::default(); n];
+        lpc.track(&x, 44_100, &mut each).unwrap();
+        let grid = lpc.track_scratch_len(x.len(), 44_100);
+        assert_eq!(
+            grid,
+            (n - 1) * 100 + 250 + 1,
+            "frames every 100 analysis samples"
+        );
+        let mut scratch = vec![0.0; grid];
+        assert_eq!(
+            lpc.track_resampled(&x, 44_100, &mut scratch[..grid - 1], &mut once),
+            Err(LpcError::ScratchTooShort { needed: grid })
+        );
+        assert_eq!(
+            lpc.track_resampled(&x, 44_100, &mut scratch, &mut once),
+            Ok(n)
+        );
+        for (a, b) in each.iter().zip(&once) {
+            assert_eq!(a.time_s, b.time_s);
+            assert_eq!(a.formants.len(), b.formants.len(), "t = {}", a.time_s);
+            for (fa, fb) in a
+                .formants
+                .frequencies_hz()
+                .iter()
+                .zip(b.formants.frequencies_hz())
+            {
+                assert!(
+                    (fa - fb).abs() < 1e-6 * fa,
+                    "t = {}: {fa} vs {fb}",
+                    a.time_s
+                );
+            }
+        }
+        // A hop off the analysis grid falls back to resampling each frame.
+        let mut odd = Lpc::new(Config {
+            hop_s: 0.01005,
+            ..Config::default()
+        })
+        .unwrap();
+        assert_eq!(odd.track_scratch_len(x.len(), 44_100), 0);
+        let m = odd.track_frames(x.len(), 44_100);
+        let mut out = vec![TrackFrame::default(); m];
+        assert_eq!(odd.track_resampled(&x, 44_100, &mut [], &mut out), Ok(m));
     }
 
     #[test]

@@ -10,8 +10,8 @@
 //! the mean power of the FFT bins in it, in dB re the loudest cell, on the viridis map over
 //! [`DYNAMIC_RANGE_DB`] dB in [`LEVELS`] steps; cells of one level next to each other in time
 //! are merged into one rectangle. Over it the formants F1, F2, F3 of the LPC tracker
-//! ([`tractus_acoustics::lpc::Lpc::track`], default configuration: 5000 Hz ceiling, order 10,
-//! 25 ms frames every 10 ms) as dots, in frames whose level is within [`TRACK_GATE_DB`] dB of
+//! ([`tractus_acoustics::lpc::Lpc::track_resampled`], default configuration: 5000 Hz ceiling,
+//! order 10, 25 ms frames every 10 ms, the signal resampled once) as dots, in frames whose level is within [`TRACK_GATE_DB`] dB of
 //! the loudest frame (the tracker reports formants in silence too; those are left out).
 
 use super::{Figure, Panel, drawing, viridis};
@@ -60,7 +60,9 @@ pub fn formant_track(samples: &[f32], fs_hz: u32) -> Result<Vec<(f64, [Option<f6
         return Ok(Vec::new());
     }
     let mut frames = vec![TrackFrame::default(); n];
-    lpc.track(samples, fs_hz, &mut frames)
+    // The signal resampled to the analysis rate once, not once per overlapping frame.
+    let mut scratch = vec![0.0; lpc.track_scratch_len(samples.len(), fs_hz)];
+    lpc.track_resampled(samples, fs_hz, &mut scratch, &mut frames)
         .map_err(|e| Error::Internal(format!("LPC track: {e:?}")))?;
     let fs = f64::from(fs_hz);
     let half = (cfg.window_s * fs / 2.0).round() as i64;
