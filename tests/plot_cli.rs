@@ -24,6 +24,12 @@ fn ok(args: &[&str]) {
         "tractus {args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // The progress bar is for a terminal: with stderr a pipe, nothing is drawn.
+    assert!(
+        out.stderr.is_empty(),
+        "tractus {args:?} printed {:?}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]

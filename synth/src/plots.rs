@@ -383,12 +383,30 @@ impl PlotJob {
 
     /// Draws every figure of `rendering`, which must carry a trace.
     pub fn finish(self, rendering: &Rendering) -> Result<Plots> {
-        let files = figures(rendering, self.snapshots.taken(), &self.speaker)?;
+        self.finish_observed(rendering, &mut |_, _| {})
+    }
+
+    /// [`PlotJob::finish`], telling `progress` the stage and the fraction of it done.
+    pub fn finish_observed(
+        self,
+        rendering: &Rendering,
+        progress: &mut dyn FnMut(Stage, f32),
+    ) -> Result<Plots> {
+        let files = figures_observed(rendering, self.snapshots.taken(), &self.speaker, progress)?;
         Ok(Plots {
             dir: self.dir,
             files,
         })
     }
+}
+
+/// What the plots of a render are doing, for a progress display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The spectrogram and the formant track of the waveform figure.
+    Analysis,
+    /// Drawing the other figures.
+    Drawing,
 }
 
 /// Every figure of a render with its file name: the midsagittal shape of each snapshot
@@ -398,11 +416,26 @@ pub fn figures(
     snapshots: &[(f32, Plant)],
     speaker: &Speaker,
 ) -> Result<Vec<(String, Figure)>> {
+    figures_observed(rendering, snapshots, speaker, &mut |_, _| {})
+}
+
+/// [`figures`], telling `progress` the stage and the fraction of it done: the waveform's
+/// analysis first, then the drawings.
+pub fn figures_observed(
+    rendering: &Rendering,
+    snapshots: &[(f32, Plant)],
+    speaker: &Speaker,
+    progress: &mut dyn FnMut(Stage, f32),
+) -> Result<Vec<(String, Figure)>> {
     let trace = rendering.trace.as_ref().ok_or_else(|| {
         Error::Internal("the plots need the render's trace, and it was not recorded".into())
     })?;
+    progress(Stage::Analysis, 0.0);
+    let waveform = waveform::figure(&rendering.samples, rendering.sample_rate_hz)?;
+    let drawings = snapshots.len() + 2;
     let mut files = Vec::new();
-    for (t, plant) in snapshots {
+    for (k, (t, plant)) in snapshots.iter().enumerate() {
+        progress(Stage::Drawing, k as f32 / drawings as f32);
         let name = midsagittal_file_name(*t);
         if files.iter().any(|(n, _)| *n == name) {
             continue;
@@ -416,15 +449,15 @@ pub fn figures(
             },
         ));
     }
+    progress(Stage::Drawing, snapshots.len() as f32 / drawings as f32);
     files.push((
         "trajectories.svg".into(),
         trajectories::figure(trace, speaker)?,
     ));
+    progress(Stage::Drawing, (drawings - 1) as f32 / drawings as f32);
     files.push(("area.svg".into(), area::figure(trace)?));
-    files.push((
-        "waveform.svg".into(),
-        waveform::figure(&rendering.samples, rendering.sample_rate_hz)?,
-    ));
+    files.push(("waveform.svg".into(), waveform));
+    progress(Stage::Drawing, 1.0);
     Ok(files)
 }
 

@@ -20,7 +20,7 @@ use crate::engine::{self, EngineSettings, Rendering};
 use crate::error::{Error, Result};
 use crate::{output, plots, score_file};
 use clap::Args as ClapArgs;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use tractus_core::{LIBRARY, Score};
 
@@ -94,45 +94,52 @@ impl OutputArgs {
     }
 }
 
-/// A progress bar on stderr, drawn only when stderr is a terminal.
+/// A progress bar on stderr, drawn only when stderr is a terminal: a short label of the
+/// utterance, the phase (synthesis, then with `--plot` analysis and plots) and the part of it
+/// done.
 struct Progress {
-    on: bool,
-    last: i32,
+    bar: indicatif::ProgressBar,
 }
+
+/// Longest label of the bar, characters.
+const LABEL_CHARS: usize = 24;
+
+/// Steps of the bar per phase.
+const BAR_STEPS: u64 = 1000;
 
 impl Progress {
     fn new(label: &str) -> Self {
-        let on = std::io::stderr().is_terminal();
-        if on {
-            eprint!("{label}");
+        use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+        // Set up hidden, then shown on a terminal only.
+        let bar = ProgressBar::with_draw_target(Some(BAR_STEPS), ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template("{prefix} {msg:9} [{bar:30}] {percent:>3}%")
+        {
+            bar.set_style(style.progress_chars("#>-"));
         }
-        Progress { on, last: -1 }
+        let short: String = match label.char_indices().nth(LABEL_CHARS) {
+            Some((i, _)) => format!("{}…", &label[..i]),
+            None => label.to_owned(),
+        };
+        bar.set_message("synthesis");
+        bar.set_prefix(short);
+        if std::io::stderr().is_terminal() {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            // Redrawn ten times a second, so that a phase without updates of its own (the
+            // analysis) shows as soon as it starts.
+            bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        }
+        Progress { bar }
     }
 
-    fn update(&mut self, fraction: f32) {
-        if !self.on {
-            return;
-        }
-        let pct = (fraction * 100.0).floor() as i32;
-        if pct == self.last {
-            return;
-        }
-        self.last = pct;
-        let filled = (fraction * 30.0).round() as usize;
-        let mut e = std::io::stderr().lock();
-        let _ = write!(
-            e,
-            "\r  [{}{}] {pct:3}%",
-            "#".repeat(filled.min(30)),
-            "-".repeat(30 - filled.min(30))
-        );
-        let _ = e.flush();
+    /// Shows `phase` with `fraction` of it done.
+    fn update(&self, phase: &'static str, fraction: f32) {
+        self.bar.set_message(phase);
+        self.bar
+            .set_position((fraction.clamp(0.0, 1.0) * BAR_STEPS as f32) as u64);
     }
 
     fn finish(&self) {
-        if self.on {
-            eprintln!();
-        }
+        self.bar.finish_and_clear();
     }
 }
 
@@ -161,7 +168,7 @@ pub fn render_and_write<const G: usize, const B: usize>(
         )?),
         None => None,
     };
-    let mut bar = Progress::new(&format!("rendering {what}"));
+    let bar = Progress::new(what);
     let rendering = engine::render_observed(
         score,
         &settings,
@@ -171,11 +178,19 @@ pub fn render_and_write<const G: usize, const B: usize>(
                 j.observe(s)
             }
         },
-        &mut |f| bar.update(f),
+        &mut |f| bar.update("synthesis", f),
     );
+    let rendering = rendering.inspect_err(|_| bar.finish())?;
+    let plots = job
+        .map(|j| {
+            j.finish_observed(&rendering, &mut |stage, f| match stage {
+                plots::Stage::Analysis => bar.update("analysis", f),
+                plots::Stage::Drawing => bar.update("plots", f),
+            })
+        })
+        .transpose()
+        .inspect_err(|_| bar.finish())?;
     bar.finish();
-    let rendering = rendering?;
-    let plots = job.map(|j| j.finish(&rendering)).transpose()?;
     write_outputs(&rendering, out, what)?;
     if let Some(p) = plots
         && let Err(e) = p.write()
