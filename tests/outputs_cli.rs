@@ -284,7 +284,7 @@ fn an_interrupted_render_leaves_no_temporary_and_the_old_files() {
 fn an_output_that_is_the_input_or_the_other_output_is_refused() {
     let dir = scratch_dir("alias");
     let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scores/aka.json"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scores/aka.json"),
     )
     .unwrap();
     let score = write(&dir, "v.json", &text);

@@ -49,7 +49,7 @@ fn run_measured(args: &[&str]) -> (Option<i32>, String, u64) {
 fn example(name: &str) -> String {
     std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../examples/scores")
+            .join("examples/scores")
             .join(name),
     )
     .unwrap()
