@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 12_800, 0xd211_c108_5b01_f0c6),
-    ("ani", 12_800, 0xdfe5_7fa2_7f0d_3e16),
-    ("aʃa", 12_800, 0x62f6_2625_ceb8_f75f),
+    ("aka", 10_219, 0x63de_269d_998d_3677),
+    ("ani", 8_012, 0x1e80_cf69_e42c_c662),
+    ("aʃa", 10_344, 0x777f_9326_7323_f646),
 ];
 
 #[test]

@@ -291,7 +291,8 @@ fn tongue_body_stops_touch_the_palate_in_the_trace() {
 }
 
 /// How long the glottis keeps vibrating after the closure starts, s: until the glottal flow's
-/// oscillation (its range over one 10 ms window) falls below a tenth of the vowel's.
+/// oscillation (its range over one 10 ms window) falls below a tenth of the vowel's, the
+/// largest in the 100 ms before the closure.
 fn voicing_into_closure_s(u: &Utterance) -> f64 {
     let closure = u.closure();
     let t = u.times();
@@ -303,7 +304,9 @@ fn voicing_into_closure_s(u: &Utterance) -> f64 {
             .collect();
         w.iter().cloned().fold(f32::MIN, f32::max) - w.iter().cloned().fold(f32::MAX, f32::min)
     };
-    let vowel = range(closure.0 - 0.15);
+    let vowel = (0..10)
+        .map(|k| range(closure.0 - 0.1 + 0.01 * k as f64))
+        .fold(0.0f32, f32::max);
     let mut t0 = closure.0;
     while t0 < closure.1 && range(t0) > 0.1 * vowel {
         t0 += 0.005;
@@ -412,9 +415,23 @@ fn f2_and_f3_converge_toward_the_velar_closure() {
         (f.f_hz(2).unwrap_or(f64::NAN), f.f_hz(3).unwrap_or(f64::NAN))
     };
     let level = |t: f64| dsp::db(dsp::rms(u.span(t - 0.0125, t + 0.0125)).max(1e-12), 1.0);
-    // The vowel's steady part.
-    let t_vowel = closure.0 - 0.2;
-    let (v2, v3) = formants(&mut lpc, t_vowel);
+    // The vowel as the speaker aims it: the middle of a sustained [a] (at a speaking rate the
+    // [a] of [aka] is already on its way to the closure before it is steady). Its level is the
+    // [a] of [aka]'s loudest 25 ms before the approach's last 60 ms.
+    let a = say("a");
+    let mid = 0.5 * a.samples.len() as f64 / FS as f64;
+    let (v2, v3) = {
+        let f = lpc.analyze_at(&a.samples, FS, mid).unwrap();
+        (f.f_hz(2).unwrap_or(f64::NAN), f.f_hz(3).unwrap_or(f64::NAN))
+    };
+    let t_vowel = (0..)
+        .map(|k| 0.0625 + 0.005 * k as f64)
+        .take_while(|&t| t <= closure.0 - 0.06)
+        .fold((0.0625, f64::MIN), |best, t| {
+            let l = level(t);
+            if l > best.1 { (t, l) } else { best }
+        })
+        .0;
     // The formant track over the last 60 ms of the approach, every 2.5 ms, in the frames
     // still voiced (within 20 dB of the vowel) and wholly before the closure (the trace's
     // closure time is that of a control frame, about 4 ms).

@@ -146,7 +146,7 @@ fn bad_input_is_refused_without_a_wav() {
 #[test]
 fn the_largest_documented_return_phase_is_accepted() {
     let dir = cli::scratch_dir("vowel-return-phase");
-    let area = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/area/uniform.csv");
+    let area = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/area/uniform.csv");
     let wav = dir.join("v.wav");
     let out = cli::tractus(&[
         "vowel",

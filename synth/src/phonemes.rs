@@ -546,6 +546,9 @@ struct Slot {
     hold_start_s: f64,
     /// End of the hold.
     hold_end_s: f64,
+    /// When the constriction forms: the start of the hold, or for a consonant whose hold
+    /// starts early after a vowel ([`closing_lead_s`]), that lead later.
+    formed_s: f64,
 }
 
 /// A gesture tier made of spans over a background value: overlapping spans of the same value
@@ -684,10 +687,17 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             hold
         };
         let hold_end_s = hold_start_s + hold * f64::from(1 + u32::from(p.length));
+        let lead = match (timing.holds, i.checked_sub(1).map(|j| &phonemes[j])) {
+            (Holds::Klatt1979 { .. }, Some(b)) if !p.is_vowel() && b.is_vowel() => {
+                closing_lead_s(p)
+            }
+            _ => 0.0,
+        };
         slots.push(Slot {
             onset_s: t,
             hold_start_s,
             hold_end_s,
+            formed_s: (hold_start_s + lead).min(hold_end_s),
         });
         t = hold_end_s;
     }
@@ -754,7 +764,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         }
         let span_end = slot.hold_end_s + tr;
         if glottal != "modal" {
-            // A voiceless stop opens the glottis as its closure forms, so the vowel is voiced
+            // A voiceless stop opens the glottis as its closure forms (`formed_s`), so the vowel is voiced
             // up to the closure (Löfqvist 1980: glottal abduction peaks near the release), and
             // before a vowel keeps it open for its place's voice onset time after the release
             // ([`voice_onset_s`]), which makes its aspiration. A voiceless
@@ -767,11 +777,11 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             let before_vowel = phonemes.get(i + 1).is_none_or(Phoneme::is_vowel);
             let (start_s, end_s) = match (stop, glottal) {
                 (true, "voiceless") if before_vowel => {
-                    (slot.hold_start_s, slot.hold_end_s + voice_onset_s(p))
+                    (slot.formed_s, slot.hold_end_s + voice_onset_s(p))
                 }
-                (true, _) => (slot.hold_start_s, span_end),
-                (false, "voiceless") if before_vowel => (slot.hold_start_s, slot.hold_end_s),
-                (false, "voiceless") => (slot.hold_start_s, span_end),
+                (true, _) => (slot.formed_s, span_end),
+                (false, "voiceless") if before_vowel => (slot.formed_s, slot.hold_end_s),
+                (false, "voiceless") => (slot.formed_s, span_end),
                 (false, _) => (slot.onset_s, span_end),
             };
             glottis.push((Aim::Posture(glottal), start_s, end_s));
