@@ -1,36 +1,11 @@
 //! `tractus posture` as a user runs it: the first line, the files it writes, closures, and bad
 //! input (a message listing what is valid, exit code 2, no output file).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-struct Scratch(PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-fn scratch_dir(test: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("tractus-posture-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    Scratch(dir)
-}
-
-fn tractus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tractus"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use cli::{scratch_dir, tractus};
+use std::process::Output;
 
 fn formants(out: &Output) -> [f64; 4] {
     let text = String::from_utf8_lossy(&out.stdout);
