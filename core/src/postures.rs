@@ -87,13 +87,19 @@ impl Posture {
         glottis: None,
     };
 
+    /// The tier it is made for: a vowel's is `vowel`, a consonant's its own, a phonation
+    /// setting's `glottis`.
+    pub fn tier(&self) -> Tier {
+        match self.kind {
+            PostureKind::Vowel => Tier::Vowel,
+            PostureKind::Consonant(t) => t,
+            PostureKind::Glottal => Tier::Glottis,
+        }
+    }
+
     /// Whether this posture may be the target of a gesture on `tier`.
     pub fn allowed_on(&self, tier: Tier) -> bool {
-        match self.kind {
-            PostureKind::Vowel => tier == Tier::Vowel,
-            PostureKind::Consonant(t) => t == tier,
-            PostureKind::Glottal => tier == Tier::Glottis,
-        }
+        self.tier() == tier
     }
 
     /// The value it sets for articulator coordinate `a`, if any.
@@ -248,6 +254,11 @@ impl PostureNames for Library {
 
     fn name(&self, id: PostureId) -> Option<&str> {
         self.get(id).map(|p| p.name)
+    }
+
+    /// [`Posture::tier`].
+    fn tier_of(&self, id: PostureId) -> Option<Tier> {
+        self.get(id).map(Posture::tier)
     }
 
     /// The posture called `name`, or the one it shares its oral posture with

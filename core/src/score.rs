@@ -141,6 +141,10 @@ pub trait PostureNames {
             .map(|i| PostureId(i as u16))
             .find(|&id| self.name(id) == Some(name))
     }
+    /// The tier posture `id` is made for, where the library knows it (`None`: any tier).
+    fn tier_of(&self, _id: PostureId) -> Option<Tier> {
+        None
+    }
 }
 
 /// A posture library given as a slice of names (posture `i` is `names[i]`).

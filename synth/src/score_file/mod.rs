@@ -705,7 +705,20 @@ fn build<L: PostureNames + ?Sized>(
         for (index, g) in docs.iter().enumerate() {
             let target = match &g.target {
                 TargetDoc::Name(name) => match lib.find(name) {
-                    Some(id) => Target::Posture(id),
+                    Some(id) => match lib.tier_of(id) {
+                        Some(own) if own != tier => {
+                            return Err(Fault::new(
+                                Spot::gesture(tier, index, Some("target")),
+                                format!(
+                                    "posture {} is made for the `{}` tier, not `{}`",
+                                    quoted(name),
+                                    own.name(),
+                                    tier.name()
+                                ),
+                            ));
+                        }
+                        _ => Target::Posture(id),
+                    },
                     None => {
                         return Err(Fault::new(
                             Spot::gesture(tier, index, Some("target")),

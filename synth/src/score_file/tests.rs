@@ -507,3 +507,33 @@ fn formats_by_extension() {
     assert_eq!(Format::from_path(Path::new("a.txt")), None);
     assert_eq!(Format::from_path(Path::new("json")), None);
 }
+
+#[test]
+fn postures_are_refused_on_a_tier_they_are_not_made_for() {
+    let lib = &tractus_core::LIBRARY;
+    let on = |tier: &str, posture: &str| {
+        parse_json(
+            &format!(
+                "{{\"tiers\": {{\"{tier}\": [{{\"start_s\": 0.0, \"end_s\": 0.5, \"target\": \"{posture}\", \"transition_s\": 0.05}}]}}}}"
+            ),
+            Path::new("t.json"),
+            lib,
+        )
+    };
+    assert_refusal(
+        on("vowel", "k_back"),
+        1,
+        &[
+            "tier `vowel`, gesture 1",
+            "posture `k_back` is made for the `tongue_body` tier, not `vowel`",
+        ],
+    );
+    assert_refusal(
+        on("lips", "modal"),
+        1,
+        &["posture `modal` is made for the `glottis` tier, not `lips`"],
+    );
+    // The shared oral postures go where their own does: [m] on the lips.
+    assert!(on("lips", "m").is_ok());
+    assert!(on("vowel", "a").is_ok() && on("glottis", "voiceless").is_ok());
+}
