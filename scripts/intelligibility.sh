@@ -90,7 +90,7 @@ py="$venv/bin/python"
 if [ -n "${TRACTUS_BIN:-}" ]; then
   tractus=$TRACTUS_BIN
 else
-  (cd "$root" && cargo build --release -q -p tractus-synth --bin tractus)
+  (cd "$root" && cargo build --release -q --bin tractus)
   tractus=${CARGO_TARGET_DIR:-$root/target}/release/tractus
 fi
 [ -x "$tractus" ] || die "no tractus binary at $tractus"
