@@ -10,7 +10,9 @@
 //! 3. the plant ([`plant`]) moves the tongue ([`tongue`], a finite-element body driven by the
 //!    fibres of [`muscle`]), jaw, lips, velum and larynx ([`articulators`]) under those commands,
 //!    with tongue–palate and lip–lip contact ([`contact`]), for the anatomy of a [`speaker`];
-//! 4. the geometry ([`geometry`]) turns the tract's midsagittal shape into an [`AreaFunction`];
+//! 4. the geometry ([`geometry`]) turns the tract's midsagittal shape into an [`AreaFunction`],
+//!    and [`tract`] measures the tract variables of task dynamics on it (lip aperture, tongue
+//!    constrictions, velic and glottal aperture);
 //! 5. `tractus-acoustics` turns the area function and phonation into sound.
 //!
 //! Units: mm and s in the plant's midsagittal frame (x grows toward the lips, y upward); cm, cm²
@@ -39,6 +41,7 @@ pub mod postures;
 pub mod score;
 pub mod speaker;
 pub mod tongue;
+pub mod tract;
 
 pub use area::{AreaError, AreaFunction, MAX_SECTIONS};
 pub use articulators::{Articulator, PerArticulator};

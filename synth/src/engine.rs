@@ -15,6 +15,7 @@ use tractus_acoustics::{SourceMode, Synthesizer, VoiceParams};
 use tractus_core::muscle::Muscle;
 use tractus_core::plant::PlantParams;
 use tractus_core::postures::{LIBRARY, Library};
+use tractus_core::tract::{self, TractVariable};
 use tractus_core::{Articulator, MAX_SECTIONS, Plant, Score, Speaker};
 
 /// Longest utterance the engine renders, s.
@@ -148,7 +149,9 @@ pub fn surface_nodes() -> usize {
 /// - `f0_hz`, `lung_pressure_pa`, `abduction_cm2`, `voicing`: the phonation commands;
 /// - `constriction_pressure_pa`: pressure just behind the narrowest supraglottal constriction,
 ///   `subglottal_pressure_pa`, `glottal_flow_cm3_s`, `lip_flow_cm3_s`, `nostril_flow_cm3_s`:
-///   means over the frame; `frication_pa`: the frication source's amplitude at the frame's end.
+///   means over the frame; `frication_pa`: the frication source's amplitude at the frame's end;
+/// - the tract variables of [`tractus_core::tract`] at the frame's end: `la_mm`, `lp_mm`,
+///   `ttcl_cm`, `ttcd_mm`, `tbcl_cm`, `tbcd_mm`, `vel_cm2`, `glo_cm2`.
 pub fn trace_columns(sections: usize) -> Vec<String> {
     let mut c: Vec<String> = vec!["t_s".into(), "contact".into()];
     for i in 0..surface_nodes() {
@@ -194,6 +197,9 @@ pub fn trace_columns(sections: usize) -> Vec<String> {
         "frication_pa",
     ] {
         c.push(name.into());
+    }
+    for v in TractVariable::ALL {
+        c.push(v.name().into());
     }
     c
 }
@@ -278,6 +284,7 @@ fn trace_row(synth: &Synthesizer, means: &FrameMeans, sections: usize) -> Vec<f3
         means.mean(means.nostrils),
         probe.frication_pa,
     ]);
+    r.extend_from_slice(&tract::measure(plant, ph.abduction_cm2));
     r
 }
 
