@@ -21,6 +21,9 @@ enum Command {
     /// Fit the articulatory postures to their goals on the plant and write the table the core
     /// reads, or check the checked-in table against the goals.
     FitPostures(cli::fit_postures::Args),
+    /// Learn the level-2 forward model (the tract variables' response to the commands) from
+    /// runs of the plant and write the table the core reads, or check the compiled-in table.
+    Learn(cli::learn::Args),
     /// Formants, bandwidths and antiresonances of an area function (frequency-domain reference).
     Formants(cli::formants::Args),
     /// Hold a posture of the biomechanical plant (λ shifts per muscle, jaw, lips, velum), let it
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
     let mut stdout = std::io::stdout().lock();
     let result = match &cli.command {
         Command::FitPostures(args) => cli::fit_postures::run(args, &mut stdout),
+        Command::Learn(args) => cli::learn::run(args, &mut stdout),
         Command::Formants(args) => cli::formants::run(args, &mut stdout),
         Command::Posture(args) => cli::posture::run(args, &mut stdout),
         Command::Vowel(args) => cli::vowel::run(args),

@@ -1,8 +1,15 @@
 //! The control hierarchy (docs/hierarchy.md): the tract variables of task dynamics measured from
-//! the plant's geometry.
+//! the plant's geometry, and the forward model learned from runs of the plant.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use tractus::core::forward::{INPUTS, LEARNED};
+use tractus::core::tract::TractVariable;
 use tractus::core::{LIBRARY, Tier};
 use tractus::synth::engine::{self, EngineSettings, Trace};
+use tractus::synth::fit::Rig;
+use tractus::synth::learn;
 use tractus::synth::phonemes;
 
 fn settings() -> EngineSettings {
@@ -146,4 +153,121 @@ fn n_opens_the_velum_during_its_tip_closure() {
     assert!(during(&tr, "ttcd_mm", hold).contains(&0.0));
     assert!(min(&during(&tr, "vel_cm2", hold)) > 0.5);
     assert_eq!(max(&during(&tr, "glo_cm2", hold)), 0.0);
+}
+
+#[test]
+fn learn_check_reproduces_the_compiled_in_forward_model() {
+    let out = cli::tractus(&["learn", "--check"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("compiled-in table is what learning gives"),
+        "{stdout}"
+    );
+    // The held-out report names every modelled tract variable.
+    for v in &TractVariable::ALL[..6] {
+        assert!(stdout.contains(v.name()), "{stdout}");
+    }
+}
+
+#[test]
+fn learn_refuses_an_unwritable_table_before_running() {
+    cli::assert_refused(
+        &["learn", "--out", "/nonexistent-dir/x/table.rs"],
+        &["/nonexistent-dir/x/table.rs"],
+    );
+    cli::assert_refused(&["learn", "--check", "--out", "x.rs"], &["--out"]);
+}
+
+/// The learned model against fresh runs of the plant: perturbations of each vowel that learning
+/// never ran (another seed, half the learning's range), predicted better than by ignoring them.
+#[test]
+fn the_learned_model_predicts_runs_it_was_not_fitted_to() {
+    let rig = Rig::new().unwrap();
+    let centres = learn::centres(&rig).unwrap();
+    let mut state = 0x5eed_u64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+    };
+    let (mut err, mut dev) = ([0.0f64; 6], [0.0f64; 6]);
+    let mut n = 0;
+    for c in centres.iter().filter(|c| {
+        LIBRARY
+            .articulatory
+            .iter()
+            .any(|p| p.name == c.name && p.kind == tractus::core::PostureKind::Vowel)
+    }) {
+        let x0 = learn::from_command(&c.command);
+        let (y0, _) = LEARNED.eval(&x0);
+        for _ in 0..4 {
+            let x: [f32; INPUTS] =
+                std::array::from_fn(|k| x0[k] + 0.5 * learn::SCALE[k] * uniform());
+            let plant = rig.settle(&learn::to_command(&c.command, &x));
+            let y = tractus::core::tract::measure(&plant, 0.0);
+            let (p, _) = LEARNED.eval(&x);
+            for o in 0..6 {
+                err[o] += f64::from(p[o] - y[o]).powi(2);
+                dev[o] += f64::from(y0[o] - y[o]).powi(2);
+            }
+            n += 1;
+        }
+    }
+    assert_eq!(n, 48, "twelve vowels, four runs each");
+    for o in 0..6 {
+        let (e, d) = ((err[o] / n as f64).sqrt(), (dev[o] / n as f64).sqrt());
+        println!(
+            "{}: model RMS {e:.3}, unmodelled {d:.3}",
+            TractVariable::ALL[o].name()
+        );
+    }
+    // Measured: LA 0.03 of 0.61 mm, LP 0.14 of 0.53 mm, TTCL 0.15 of 0.21 cm, TTCD 0.86 of
+    // 1.40 mm, TBCL 0.73 of 1.12 cm, TBCD 0.47 of 0.63 mm. Every variable is predicted better
+    // than by ignoring the perturbation; the lips' nearly exactly, the constriction degrees and
+    // TBCL by a third or more.
+    let limit = [0.3, 0.3, 0.9, 0.7, 0.7, 0.85];
+    for o in 0..6 {
+        let (e, d) = ((err[o] / n as f64).sqrt(), (dev[o] / n as f64).sqrt());
+        assert!(
+            e < limit[o] * d,
+            "{}: model RMS {e} vs unmodelled {d}",
+            TractVariable::ALL[o].name()
+        );
+    }
+}
+
+#[test]
+fn the_learned_gradients_have_the_plants_signs() {
+    let rig = Rig::new().unwrap();
+    let centres = learn::centres(&rig).unwrap();
+    let at = |name: &str| {
+        let c = centres.iter().find(|c| c.name == name).unwrap();
+        LEARNED.eval(&learn::from_command(&c.command)).1
+    };
+    let la = TractVariable::LipAperture.index();
+    let lp = TractVariable::LipProtrusion.index();
+    let tbcd = TractVariable::BodyDegree.index();
+    let (jaw, lip_aperture, lip_protrusion) = (7, 7 + 2, 7 + 3);
+    for v in ["i", "a", "u"] {
+        let j = at(v);
+        // The lips' own commands move their tract variables one for one (learned, not given).
+        assert!((j[la][lip_aperture] - 1.0).abs() < 0.1, "{v}: {:?}", j[la]);
+    }
+    // Protrusion too, except in [a], whose lips are spread to the −5 mm limit (the runs that
+    // spread them further stay there: about half the slope).
+    for v in ["i", "u"] {
+        assert!((at(v)[lp][lip_protrusion] - 1.0).abs() < 0.1);
+    }
+    assert!(at("a")[lp][lip_protrusion] < 0.8);
+    // Opening the jaw widens the palatal gap of [i] and the velar one of [u], and narrows the
+    // pharyngeal one of [a] (the jaw pushes the tongue back).
+    assert!(at("i")[tbcd][jaw] > 0.05, "{:?}", at("i")[tbcd]);
+    assert!(at("u")[tbcd][jaw] > 0.05, "{:?}", at("u")[tbcd]);
+    assert!(at("a")[tbcd][jaw] < -0.3, "{:?}", at("a")[tbcd]);
 }

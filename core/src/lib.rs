@@ -33,6 +33,7 @@ pub mod articulators;
 pub mod command;
 pub mod contact;
 pub mod control;
+pub mod forward;
 pub mod geometry;
 pub mod muscle;
 pub mod phonation;

@@ -36,11 +36,11 @@
 //! grid line to the next instead of jumping by a line spacing.
 //!
 //! The nodes are material points, so the split follows the tissue, not a fixed place in the
-//! mouth. The plant's stops close over a long stretch of the palate: the [t] of `t_alveolar`
-//! touches from the incisors back to about 2.5 cm with nodes of both parts, and the [k] of
+//! mouth. The plant's stops close over a long stretch of the palate: the \[t\] of `t`
+//! touches from the incisors back to about 2.5 cm with nodes of both parts, and the \[k\] of
 //! `k_back` from 1.7 to 5.2 cm (its back edge on the velum), so both TTCD and TBCD are 0 in
-//! either stop, while TBCL tells them apart (about 1.0 cm for the tip of [t], 4.8 cm for the body
-//! of [k]).
+//! either stop, while TBCL tells them apart (about 1.0 cm for the tip of \[t\], 4.8 cm for the body
+//! of \[k\]).
 //!
 //! The measurement reads the plant after a step; it is bounded (grid lines × surface nodes) and
 //! allocates nothing, so the controller may use it every control frame.

@@ -25,6 +25,7 @@ pub mod cli;
 pub mod engine;
 pub mod error;
 pub mod fit;
+pub mod learn;
 pub mod loops;
 pub mod midsagittal;
 pub mod output;

@@ -4,6 +4,7 @@
 
 pub mod fit_postures;
 pub mod formants;
+pub mod learn;
 pub mod live;
 pub mod loops;
 pub mod play;

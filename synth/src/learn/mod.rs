@@ -1,0 +1,368 @@
+//! Learning the level-2 forward model ([`tractus_core::forward`]) from runs of the plant.
+//!
+//! The centres are the library's articulatory postures: each vowel over the rest command, each
+//! consonant over the neutral vowel \[ə\] (the channels a consonant does not set are \[ə\]'s), and
+//! the rest command itself. Around each centre `c` the plant runs [`SAMPLES`] times from rest to
+//! a held command `x = c + u ∘ s` (the posture fitter's run: a 75 ms constant-rate shift, then
+//! held; measured at 0.3 s, [`crate::fit::Rig::settle`]), with `u` uniform in `[−1, 1]` per
+//! input from a fixed-seed generator (SplitMix64, Steele, Lea & Flood 2014) and `s` the
+//! per-input scale [`SCALE`]; the first run is the centre itself. The tract variables of each
+//! run ([`tractus_core::tract::measure`]) are fitted by ridge-regularised least squares
+//! (`λ_ridge` = [`RIDGE`], in scaled inputs) to an intercept and a gradient per output: the
+//! local model `y_i + J_i (x − c)`.
+//!
+//! [`HELD_OUT`] further runs per centre, from another seed, test the blended model: the report
+//! gives, per tract variable, the RMS error of the model's prediction and the RMS deviation of
+//! the runs from their centre's value (what a model that ignored the perturbation would miss by).
+//!
+//! Everything is sequential and every number is computed in a fixed order, so the table is the
+//! same bit for bit on every run; `--check` learns it again and compares it with the compiled-in
+//! [`tractus_core::forward::LEARNED`].
+
+use crate::error::{Error, Result};
+use crate::fit::{Rig, command};
+use std::fmt::Write as _;
+use tractus_core::MotorCommand;
+use tractus_core::forward::{self, INPUTS, Input, Local, Model, OUTPUTS};
+use tractus_core::postures::{LIBRARY, PostureKind};
+use tractus_core::tract::{self, TractVariable};
+
+/// Runs per centre that the local model is fitted to (the centre and its perturbations).
+pub const SAMPLES: usize = 96;
+/// Runs per centre that test the model.
+pub const HELD_OUT: usize = 16;
+/// Half-range of the perturbation per input, in [`Input`] order: λ 2 mm, jaw rotation 2°,
+/// jaw translation 1 mm, lip aperture 2 mm, lip protrusion 2 mm, larynx 2 mm.
+pub const SCALE: [f32; INPUTS] = [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 1.0, 2.0, 2.0, 2.0];
+/// The blending width σ, in scales.
+pub const WIDTH: f32 = 2.0;
+/// Ridge regularisation of the gradients (scaled inputs, squared tract-variable units).
+pub const RIDGE: f64 = 1.0;
+/// Seed of the perturbations of the fitted runs.
+pub const SEED: u64 = 0x7472_6163_7475_7301;
+/// Seed of the held-out runs.
+pub const HELD_OUT_SEED: u64 = 0x7472_6163_7475_7302;
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a fixed, portable sequence.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[−1, 1)`.
+    fn symmetric(&mut self) -> f32 {
+        ((self.next() >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+    }
+}
+
+/// The commands of input vector `x` over `base` (the channels the model does not see: velum).
+pub fn to_command(base: &MotorCommand, x: &[f32; INPUTS]) -> MotorCommand {
+    let mut c = *base;
+    for (k, &v) in x.iter().enumerate() {
+        match Input::at(k) {
+            Input::Lambda(m) => c.delta_lambda_mm[m] = v,
+            Input::Articulator(a) => c[a] = v,
+        }
+    }
+    c
+}
+
+/// The input vector of command `c`.
+pub fn from_command(c: &MotorCommand) -> [f32; INPUTS] {
+    core::array::from_fn(|k| match Input::at(k) {
+        Input::Lambda(m) => c.delta_lambda_mm[m],
+        Input::Articulator(a) => c[a],
+    })
+}
+
+/// A centre: the posture's name and its full command.
+#[derive(Clone, Debug)]
+pub struct Centre {
+    /// Posture name (`rest` for the rest command).
+    pub name: &'static str,
+    /// The command.
+    pub command: MotorCommand,
+}
+
+/// The centres, in library order after `rest`.
+pub fn centres(rig: &Rig) -> Result<Vec<Centre>> {
+    let rest = *rig.rest();
+    let neutral = LIBRARY
+        .articulatory
+        .iter()
+        .find(|p| p.name == "ə")
+        .map(|p| command(&rest, p))
+        .ok_or_else(|| Error::Internal("the library has no [ə]".into()))?;
+    let mut out = vec![Centre {
+        name: "rest",
+        command: rest,
+    }];
+    for p in LIBRARY.articulatory {
+        let base = match p.kind {
+            PostureKind::Vowel => rest,
+            PostureKind::Consonant(_) => neutral,
+            PostureKind::Glottal => continue,
+        };
+        out.push(Centre {
+            name: p.name,
+            command: command(&base, p),
+        });
+    }
+    Ok(out)
+}
+
+/// The tract variables the model predicts, after a run from rest to the held command `x`.
+fn run(rig: &Rig, base: &MotorCommand, x: &[f32; INPUTS]) -> Result<[f32; OUTPUTS]> {
+    let plant = rig.settle(&to_command(base, x));
+    if plant.fault().is_some() || plant.silenced() {
+        return Err(Error::Internal(format!(
+            "the plant faulted under the command {x:?}"
+        )));
+    }
+    let tv = tract::measure(&plant, 0.0);
+    Ok(core::array::from_fn(|r| tv[r]))
+}
+
+/// Solves `a z = b` (n × n, row-major) by Gaussian elimination with partial pivoting.
+fn solve(mut a: Vec<f64>, mut b: Vec<f64>, n: usize) -> Vec<f64> {
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .unwrap_or(col);
+        if piv != col {
+            for k in 0..n {
+                a.swap(col * n + k, piv * n + k);
+            }
+            b.swap(col, piv);
+        }
+        let p = a[col * n + col];
+        for row in col + 1..n {
+            let f = a[row * n + col] / p;
+            for k in col..n {
+                a[row * n + k] -= f * a[col * n + k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut z = vec![0.0; n];
+    for row in (0..n).rev() {
+        let mut s = b[row];
+        for k in row + 1..n {
+            s -= a[row * n + k] * z[k];
+        }
+        z[row] = s / a[row * n + row];
+    }
+    z
+}
+
+/// The local model fitted to runs `(x, y)` around centre `c`.
+fn fit_local(
+    name: &'static str,
+    c: &[f32; INPUTS],
+    runs: &[([f32; INPUTS], [f32; OUTPUTS])],
+) -> Local {
+    let n = INPUTS + 1;
+    let row = |x: &[f32; INPUTS]| -> Vec<f64> {
+        let mut r = vec![1.0];
+        r.extend((0..INPUTS).map(|k| f64::from((x[k] - c[k]) / SCALE[k])));
+        r
+    };
+    let mut ata = vec![0.0f64; n * n];
+    for (x, _) in runs {
+        let r = row(x);
+        for i in 0..n {
+            for j in 0..n {
+                ata[i * n + j] += r[i] * r[j];
+            }
+        }
+    }
+    for i in 1..n {
+        ata[i * n + i] += RIDGE;
+    }
+    let mut tract = [0.0f32; OUTPUTS];
+    let mut jacobian = [[0.0f32; INPUTS]; OUTPUTS];
+    for o in 0..OUTPUTS {
+        let mut atb = vec![0.0f64; n];
+        for (x, y) in runs {
+            let r = row(x);
+            for i in 0..n {
+                atb[i] += r[i] * f64::from(y[o]);
+            }
+        }
+        let z = solve(ata.clone(), atb, n);
+        tract[o] = z[0] as f32;
+        for k in 0..INPUTS {
+            jacobian[o][k] = (z[k + 1] / f64::from(SCALE[k])) as f32;
+        }
+    }
+    Local {
+        name,
+        centre: *c,
+        tract,
+        jacobian,
+    }
+}
+
+/// How well the model predicts the held-out runs, per output.
+#[derive(Clone, Debug, Default)]
+pub struct Accuracy {
+    /// RMS error of the model's prediction.
+    pub model_rms: [f64; OUTPUTS],
+    /// RMS deviation of the runs from their centre's value.
+    pub constant_rms: [f64; OUTPUTS],
+    /// Held-out runs.
+    pub runs: usize,
+}
+
+/// What learning found.
+#[derive(Clone, Debug)]
+pub struct Learned {
+    /// The local models, in centre order.
+    pub locals: Vec<Local>,
+    /// The held-out accuracy.
+    pub accuracy: Accuracy,
+}
+
+/// Learns the forward model. `progress` is told each centre's name as it is done.
+pub fn learn(progress: &mut dyn FnMut(&str)) -> Result<Learned> {
+    let rig = Rig::new()?;
+    let centres = centres(&rig)?;
+    let mut rng = SplitMix(SEED);
+    let mut locals = Vec::with_capacity(centres.len());
+    for c in &centres {
+        let x0 = from_command(&c.command);
+        let mut runs = Vec::with_capacity(SAMPLES);
+        for j in 0..SAMPLES {
+            let x: [f32; INPUTS] = core::array::from_fn(|k| {
+                let u = rng.symmetric();
+                if j == 0 { x0[k] } else { x0[k] + u * SCALE[k] }
+            });
+            runs.push((x, run(&rig, &c.command, &x)?));
+        }
+        locals.push(fit_local(c.name, &x0, &runs));
+        progress(c.name);
+    }
+    // The held-out runs, through the blended model.
+    let model = Model {
+        scale: SCALE,
+        width: WIDTH,
+        locals: &locals,
+    };
+    let mut rng = SplitMix(HELD_OUT_SEED);
+    let mut acc = Accuracy::default();
+    for (c, l) in centres.iter().zip(&locals) {
+        let x0 = l.centre;
+        for _ in 0..HELD_OUT {
+            let x: [f32; INPUTS] = core::array::from_fn(|k| x0[k] + rng.symmetric() * SCALE[k]);
+            let y = run(&rig, &c.command, &x)?;
+            let (p, _) = model.eval(&x);
+            for o in 0..OUTPUTS {
+                acc.model_rms[o] += f64::from(p[o] - y[o]).powi(2);
+                acc.constant_rms[o] += f64::from(l.tract[o] - y[o]).powi(2);
+            }
+            acc.runs += 1;
+        }
+    }
+    for o in 0..OUTPUTS {
+        acc.model_rms[o] = (acc.model_rms[o] / acc.runs.max(1) as f64).sqrt();
+        acc.constant_rms[o] = (acc.constant_rms[o] / acc.runs.max(1) as f64).sqrt();
+    }
+    Ok(Learned {
+        locals,
+        accuracy: acc,
+    })
+}
+
+/// The report of the held-out accuracy, one line per tract variable.
+pub fn report(acc: &Accuracy) -> String {
+    let mut s = format!(
+        "held-out runs: {} ({HELD_OUT} per centre)\n{:<8} {:>12} {:>16}\n",
+        acc.runs, "variable", "model RMS", "unmodelled RMS"
+    );
+    for o in 0..OUTPUTS {
+        let _ = writeln!(
+            s,
+            "{:<8} {:>12.3} {:>16.3}",
+            TractVariable::ALL[o].name(),
+            acc.model_rms[o],
+            acc.constant_rms[o]
+        );
+    }
+    s
+}
+
+fn input_name(k: usize) -> String {
+    match Input::at(k) {
+        Input::Lambda(m) => format!("λ {}", tractus_core::Muscle::ALL[m].name()),
+        Input::Articulator(a) => a.name().to_string(),
+    }
+}
+
+/// The table's Rust source (`core/src/forward/table.rs`).
+pub fn table_source(command_line: &str, locals: &[Local]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "//! The learned forward model of level 2, generated by `tractus learn`; do not edit by\n\
+         //! hand, re-run it.\n//!\n//! Command: `{command_line}`\n//!\n\
+         //! {} centres, {SAMPLES} runs each (the centre and perturbations of half-range\n\
+         //! `scale`), ridge {RIDGE:e}. Inputs, in order:\n//! {}.\n",
+        locals.len(),
+        (0..INPUTS).map(input_name).collect::<Vec<_>>().join(", ")
+    );
+    s.push_str("use super::{Local, Model};\n\n");
+    s.push_str(
+        "/// The model `tractus learn` wrote.\npub const LEARNED: Model<'static> = Model {\n",
+    );
+    let _ = writeln!(s, "    scale: {:?},", SCALE);
+    let _ = writeln!(s, "    width: {:?},", WIDTH);
+    s.push_str("    locals: &LOCALS,\n};\n\n");
+    let _ = writeln!(s, "const LOCALS: [Local; {}] = [", locals.len());
+    for l in locals {
+        let _ = writeln!(s, "    Local {{\n        name: {:?},", l.name);
+        let _ = writeln!(s, "        centre: {:?},", l.centre);
+        let _ = writeln!(s, "        tract: {:?},", l.tract);
+        s.push_str("        jacobian: [\n");
+        for row in &l.jacobian {
+            let _ = writeln!(s, "            {row:?},");
+        }
+        s.push_str("        ],\n    },\n");
+    }
+    s.push_str("];\n");
+    s
+}
+
+/// Whether `locals` are the compiled-in table, bit for bit; else the first difference.
+pub fn compare(locals: &[Local]) -> std::result::Result<(), String> {
+    let have = forward::LEARNED;
+    if have.scale != SCALE || have.width.to_bits() != WIDTH.to_bits() {
+        return Err("the scales or the width differ".into());
+    }
+    if have.locals.len() != locals.len() {
+        return Err(format!(
+            "{} centres checked in, {} learned",
+            have.locals.len(),
+            locals.len()
+        ));
+    }
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (a, b) in have.locals.iter().zip(locals) {
+        let same = a.name == b.name
+            && bits(&a.centre) == bits(&b.centre)
+            && bits(&a.tract) == bits(&b.tract)
+            && a.jacobian
+                .iter()
+                .zip(&b.jacobian)
+                .all(|(x, y)| bits(x) == bits(y));
+        if !same {
+            return Err(format!("centre `{}` differs", b.name));
+        }
+    }
+    Ok(())
+}
