@@ -271,3 +271,164 @@ fn the_learned_gradients_have_the_plants_signs() {
     assert!(at("u")[tbcd][jaw] > 0.05, "{:?}", at("u")[tbcd]);
     assert!(at("a")[tbcd][jaw] < -0.3, "{:?}", at("a")[tbcd]);
 }
+
+// ---- Level 2 in scores: tract-variable targets ----
+
+use std::path::Path;
+use tractus::synth::score_file;
+
+/// The trace of the JSON score `json`.
+fn trace_of_json(json: &str) -> Trace {
+    let score = score_file::parse_json(json, Path::new("test.json"), &LIBRARY).unwrap();
+    engine::render(&*score, &settings(), true, &mut |_| {})
+        .unwrap()
+        .trace
+        .unwrap()
+}
+
+fn value_at(trace: &Trace, name: &str, t: f32) -> f32 {
+    let ts = trace.series("t_s").unwrap();
+    let i = ts.iter().position(|&x| x >= t).unwrap();
+    trace.series(name).unwrap()[i]
+}
+
+#[test]
+fn a_tract_target_from_rest_reaches_the_lips_and_the_tongue_body() {
+    // The tract variables the [i] posture gives (docs/hierarchy.md), asked for directly.
+    let tr = trace_of_json(
+        r#"{"tiers": {"vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+            "target": {"la_mm": 25.0, "lp_mm": -1.6, "ttcl_cm": 2.1, "ttcd_mm": 3.5,
+                       "tbcl_cm": 5.1, "tbcd_mm": 2.0}}]}}"#,
+    );
+    let at = |name| value_at(&tr, name, 0.4);
+    // From rest (LA 8 mm, TBCD 10.8 mm): measured LA 24.1, LP −1.58, TTCL 2.07, TBCD 2.25.
+    assert!((at("la_mm") - 25.0).abs() < 1.5, "LA {}", at("la_mm"));
+    assert!((at("lp_mm") + 1.6).abs() < 0.3, "LP {}", at("lp_mm"));
+    assert!((at("ttcl_cm") - 2.1).abs() < 0.3, "TTCL {}", at("ttcl_cm"));
+    assert!((at("tbcd_mm") - 2.0).abs() < 0.6, "TBCD {}", at("tbcd_mm"));
+    assert!(value_at(&tr, "tbcd_mm", 0.0) > 10.0);
+}
+
+#[test]
+fn a_tract_gesture_is_critically_damped_and_its_transition_sets_its_pace() {
+    let la_run = |transition: f32| {
+        trace_of_json(&format!(
+            r#"{{"tiers": {{"vowel": [{{"start_s": 0.0, "end_s": 0.6,
+                "transition_s": {transition}, "target": {{"la_mm": 20.0}}}}]}}}}"#
+        ))
+    };
+    let time_to = |tr: &Trace, level: f32| {
+        let t = tr.series("t_s").unwrap();
+        let la = tr.series("la_mm").unwrap();
+        t[la.iter().position(|&x| x >= level).unwrap()]
+    };
+    let (fast, slow) = (la_run(0.05), la_run(0.2));
+    // From 8.1 mm at rest to 20: 90 % of the way at 18.8 mm.
+    let (tf, ts) = (time_to(&fast, 18.8), time_to(&slow, 18.8));
+    assert!(
+        tf < 0.09 && ts > 0.15 && ts < 0.3,
+        "90 % at {tf} s and {ts} s"
+    );
+    // No overshoot: LA rises monotonically to where it settles, within 0.5 mm of the target
+    // (the forward model's error: 20.41 mm measured).
+    for tr in [&fast, &slow] {
+        let la = tr.series("la_mm").unwrap();
+        assert!(la.windows(2).all(|w| w[1] >= w[0] - 1e-3), "{la:?}");
+        assert!((la[la.len() - 1] - 20.0).abs() < 0.5);
+    }
+}
+
+#[test]
+fn overlapping_tract_gestures_blend_by_their_weights_and_hand_back() {
+    let run = |weight: f32| {
+        trace_of_json(&format!(
+            r#"{{"tiers": {{
+                "vowel": [{{"start_s": 0.0, "end_s": 0.9, "transition_s": 0.05,
+                           "target": {{"la_mm": 20.0}}}}],
+                "lips": [{{"start_s": 0.2, "end_s": 0.5, "transition_s": 0.05,
+                          "target": {{"la_mm": 10.0, "weight": {weight}}}}}]}}}}"#
+        ))
+    };
+    let (equal, heavy) = (run(1.0), run(3.0));
+    // Blended: (20 + 10) / 2 = 15 and (20 + 3·10) / 4 = 12.5.
+    let e = value_at(&equal, "la_mm", 0.45);
+    let h = value_at(&heavy, "la_mm", 0.45);
+    assert!((e - 15.0).abs() < 0.5, "equal weights: {e}");
+    assert!((h - 12.5).abs() < 0.5, "weight 3: {h}");
+    // After the lip gesture ends the vowel's target takes LA back.
+    assert!((value_at(&equal, "la_mm", 0.85) - 20.0).abs() < 0.5);
+}
+
+#[test]
+fn velic_and_glottal_tract_targets_set_their_apertures() {
+    let tr = trace_of_json(
+        r#"{"tiers": {
+            "vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.05, "target": "a"}],
+            "velum": [{"start_s": 0.1, "end_s": 0.4, "transition_s": 0.05,
+                       "target": {"vel_cm2": 1.0}}],
+            "glottis": [{"start_s": 0.2, "end_s": 0.4, "transition_s": 0.05,
+                         "target": {"glo_cm2": 0.2}}]}}"#,
+    );
+    assert!((value_at(&tr, "vel_cm2", 0.35) - 1.0).abs() < 0.05);
+    assert!((value_at(&tr, "glo_cm2", 0.35) - 0.2).abs() < 0.01);
+    assert!(value_at(&tr, "vel_cm2", 0.05) < 0.01);
+}
+
+#[test]
+fn tract_targets_read_back_from_json_and_toml_as_written() {
+    let json = r#"{"tiers": {
+        "vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+                   "target": {"tbcd_mm": 2.5, "tbcl_cm": 5.0}}],
+        "lips": [{"start_s": 0.1, "end_s": 0.3, "transition_s": 0.05,
+                  "target": {"la_mm": 0.0, "weight": 2.0, "damping": 1.5}}]}}"#;
+    let score = score_file::parse_json(json, Path::new("a.json"), &LIBRARY).unwrap();
+    let as_json = score_file::to_json(&*score, &LIBRARY).unwrap();
+    let as_toml = score_file::to_toml(&*score, &LIBRARY).unwrap();
+    assert!(
+        as_json.contains(r#"{"tbcl_cm": 5.0, "tbcd_mm": 2.5}"#),
+        "{as_json}"
+    );
+    assert!(
+        as_toml.contains("{ la_mm = 0.0, weight = 2.0, damping = 1.5 }"),
+        "{as_toml}"
+    );
+    let back_json = score_file::parse_json(&as_json, Path::new("b.json"), &LIBRARY).unwrap();
+    let back_toml = score_file::parse_toml(&as_toml, Path::new("b.toml"), &LIBRARY).unwrap();
+    assert_eq!(*back_json, *score);
+    assert_eq!(*back_toml, *score);
+}
+
+#[test]
+fn bad_tract_targets_are_refused_where_they_are() {
+    let refused = |target: &str| {
+        let text = format!(
+            "{{\"tiers\": {{\n\"lips\": [\n{{\"start_s\": 0.0, \"end_s\": 0.5, \
+             \"transition_s\": 0.1,\n \"target\": {target}}}]}}}}"
+        );
+        score_file::parse_json(&text, Path::new("bad.json"), &LIBRARY)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused(r#"{"la_m": 3.0}"#);
+    assert!(
+        e.contains("bad.json:4:") && e.contains("`la_m`") && e.contains("did you mean `la_mm`"),
+        "{e}"
+    );
+    let e = refused(r#"{"tbcd_mm": 3.0}"#);
+    assert!(
+        e.contains("tier `lips`, gesture 1")
+            && e.contains("`tbcd_mm` is not one the `lips` tier sets"),
+        "{e}"
+    );
+    let e = refused(r#"{"la_mm": 300.0}"#);
+    assert!(
+        e.contains("`la_mm` = 300 in the target is outside -10..40"),
+        "{e}"
+    );
+    let e = refused(r#"{"la_mm": 3.0, "weight": 0}"#);
+    assert!(e.contains("`weight` = 0"), "{e}");
+    let e = refused("{}");
+    assert!(e.contains("sets no tract variable"), "{e}");
+    let e = refused(r#"{"la_mm": 1, "la_mm": 2}"#);
+    assert!(e.contains("appears twice"), "{e}");
+}

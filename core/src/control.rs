@@ -39,10 +39,12 @@
 
 use crate::articulators::{ARTICULATORS, Articulator};
 use crate::command::MotorCommand;
+use crate::forward::{self, INPUTS, Input, OUTPUTS};
 use crate::muscle::MUSCLES;
 use crate::phonation::Phonation;
 use crate::postures::{Library, Posture, PostureKind};
-use crate::score::{Contour, Gesture, Score, Target, Tier};
+use crate::score::{Contour, Gesture, Score, TIERS, Target, Tier, tract_omega, tract_range};
+use crate::tract::{TRACT_VARIABLES, TractVariable, TractVariables};
 
 /// Number of command channels.
 pub const CHANNELS: usize = MUSCLES + ARTICULATORS + 3;
@@ -94,12 +96,68 @@ fn posture_channels(p: &Posture) -> [Option<f32>; CHANNELS] {
     c
 }
 
+/// The channel of model input `k` ([`forward::Input`] order).
+const fn input_channel(k: usize) -> usize {
+    match Input::at(k) {
+        Input::Lambda(m) => m,
+        Input::Articulator(a) => channel(a),
+    }
+}
+
+/// Level 2's weighting of each modelled tract variable's error: 1 mm, or 0.1 cm, counts as 1.
+const TRACT_UNIT: [f32; OUTPUTS] = [1.0, 1.0, 0.1, 1.0, 0.1, 1.0];
+
+/// Level 2's pull of the commands back toward level 1's, relative to a tract variable's
+/// error of one unit per input scale (the neutral attractor of Saltzman & Munhall 1989).
+const NEUTRAL_PULL: f32 = 0.01;
+
+/// Level 2 may move a shaping command this many of the model's input scales from level 1's.
+const MAX_OFFSET_SCALES: f32 = 8.0;
+
+/// Level 2's state: the tract variables' planned trajectories and the commands' offset from
+/// level 1's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Level2 {
+    /// Planned value of each tract variable (its unit).
+    z: TractVariables,
+    /// Its rate, unit/s.
+    zdot: TractVariables,
+    /// Natural frequency (rad/s) and damping ratio of each variable's last gesture.
+    omega: TractVariables,
+    zeta: TractVariables,
+    /// Bit per variable: being driven (by a gesture, or back to level 1's value after one).
+    driven: u8,
+    /// Offset of the shaping commands from level 1's, in [`forward::Input`] order.
+    offset: [f32; INPUTS],
+    /// Velic and glottal aperture commands while driven.
+    velic_cm2: Option<f32>,
+    glottal_cm2: Option<f32>,
+    /// Whether level 2 acts at all.
+    engaged: bool,
+}
+
+impl Level2 {
+    const IDLE: Level2 = Level2 {
+        z: [0.0; TRACT_VARIABLES],
+        zdot: [0.0; TRACT_VARIABLES],
+        omega: [0.0; TRACT_VARIABLES],
+        zeta: [1.0; TRACT_VARIABLES],
+        driven: 0,
+        offset: [0.0; INPUTS],
+        velic_cm2: None,
+        glottal_cm2: None,
+        engaged: false,
+    };
+}
+
 /// The controller. See the module doc.
 #[derive(Clone, Debug)]
 pub struct Controller {
     library: Library,
+    forward: forward::Model<'static>,
     rest: [f32; CHANNELS],
     channels: [Channel; CHANNELS],
+    level2: Level2,
     started: bool,
     carry_s: f32,
 }
@@ -119,6 +177,8 @@ impl Controller {
         r[OQ] = modal.open_quotient;
         let mut c = Controller {
             library,
+            forward: forward::LEARNED,
+            level2: Level2::IDLE,
             rest: r,
             channels: [Channel {
                 value: 0.0,
@@ -143,8 +203,16 @@ impl Controller {
                 governor: Governor::Rest,
             };
         }
+        self.level2 = Level2::IDLE;
         self.started = false;
         self.carry_s = 0.0;
+    }
+
+    /// This controller with `model` as level 2's forward model instead of the learned
+    /// [`forward::LEARNED`].
+    pub fn with_forward_model(mut self, model: forward::Model<'static>) -> Self {
+        self.forward = model;
+        self
     }
 
     /// Keeps every channel at its present value and lets the next frame's score (whose time
@@ -204,6 +272,8 @@ impl Controller {
                 }
                 None => [None; CHANNELS],
             },
+            // Level 2 drives these; level 1 leaves the channels to the tiers underneath.
+            Target::Tract(_) => [None; CHANNELS],
             Target::Value(v) => {
                 let mut c = [None; CHANNELS];
                 match tier {
@@ -341,7 +411,150 @@ impl Controller {
             };
         }
         self.started = true;
+        if score.has_tract_targets() || self.level2.engaged {
+            self.level2_frame(score, t_s, dt_s);
+        }
         self.commands(score, t_s)
+    }
+
+    /// The blended tract-variable targets at `t_s`: per variable the weighted target (its unit),
+    /// the natural frequency and damping of the heaviest gesture setting it, or `None`.
+    fn tract_targets<const G: usize, const B: usize>(
+        score: &Score<G, B>,
+        t_s: f32,
+    ) -> [Option<(f32, f32, f32)>; TRACT_VARIABLES] {
+        let mut sum = [0.0f32; TRACT_VARIABLES];
+        let mut weight = [0.0f32; TRACT_VARIABLES];
+        let mut heaviest = [(0.0f32, 0.0f32, 1.0f32); TRACT_VARIABLES];
+        for tier in TIERS {
+            let gs = score.gestures(tier);
+            let latest = gs.iter().rev().find(|g| g.start_s <= t_s);
+            // A vowel persists until the next one; other gestures are active until their end.
+            let active = latest.filter(|g| tier == Tier::Vowel || t_s < g.end_s);
+            if let Some(Gesture {
+                target: Target::Tract(tt),
+                transition_s,
+                ..
+            }) = active
+            {
+                for (v, x) in tt.iter() {
+                    let i = v.index();
+                    sum[i] += tt.weight * x;
+                    weight[i] += tt.weight;
+                    if tt.weight >= heaviest[i].0 {
+                        heaviest[i] = (tt.weight, tract_omega(*transition_s), tt.damping);
+                    }
+                }
+            }
+        }
+        core::array::from_fn(|i| {
+            (weight[i] > 0.0).then(|| (sum[i] / weight[i], heaviest[i].1, heaviest[i].2))
+        })
+    }
+
+    /// Level 2 (see `docs/hierarchy.md`): moves each driven tract variable's plan one frame
+    /// along its damped second-order system and takes one damped Gauss–Newton step of the
+    /// shaping commands' offset so that the forward model's prediction follows the plan.
+    fn level2_frame<const G: usize, const B: usize>(
+        &mut self,
+        score: &Score<G, B>,
+        t_s: f32,
+        dt_s: f32,
+    ) {
+        let model = self.forward;
+        let l2 = &mut self.level2;
+        let level1: [f32; INPUTS] = core::array::from_fn(|k| self.channels[input_channel(k)].value);
+        let x: [f32; INPUTS] = core::array::from_fn(|k| level1[k] + l2.offset[k]);
+        let (y, jac) = model.eval(&x);
+        let targets = Self::tract_targets(score, t_s);
+        let level1_value = |v: TractVariable, channels: &[Channel; CHANNELS]| match v {
+            TractVariable::Velic => channels[VELUM].value.max(0.0),
+            TractVariable::Glottal => channels[ABDUCTION].value.max(0.0),
+            _ => {
+                // The model's value at level 1's commands, by its local linearisation.
+                let r = v.index();
+                let mut y1 = y[r];
+                for k in 0..INPUTS {
+                    y1 -= jac[r][k] * l2.offset[k];
+                }
+                y1
+            }
+        };
+        for v in TractVariable::ALL {
+            let i = v.index();
+            let bit = 1u8 << i;
+            let goal = match targets[i] {
+                Some((goal, omega, zeta)) => {
+                    if l2.driven & bit == 0 {
+                        // Taken from where the tract (as the model sees it) is.
+                        l2.z[i] = match v {
+                            TractVariable::Velic | TractVariable::Glottal => {
+                                level1_value(v, &self.channels)
+                            }
+                            _ => y[i],
+                        };
+                        l2.zdot[i] = 0.0;
+                        l2.driven |= bit;
+                    }
+                    l2.omega[i] = omega;
+                    l2.zeta[i] = zeta;
+                    goal
+                }
+                None if l2.driven & bit != 0 => level1_value(v, &self.channels),
+                None => continue,
+            };
+            // Backward Euler of z̈ = ω² (z* − z) − 2 ζ ω ż: stable for any step.
+            let (w, zeta) = (l2.omega[i], l2.zeta[i]);
+            let den = 1.0 + 2.0 * zeta * w * dt_s + w * w * dt_s * dt_s;
+            l2.zdot[i] = (l2.zdot[i] + dt_s * w * w * (goal - l2.z[i])) / den;
+            l2.z[i] += dt_s * l2.zdot[i];
+            let (lo, hi) = tract_range(v);
+            let tol = 1e-4 * (hi - lo);
+            if targets[i].is_none()
+                && libm::fabsf(l2.z[i] - goal) < tol
+                && libm::fabsf(l2.zdot[i]) * 0.01 < tol
+            {
+                l2.driven &= !bit; // handed back to level 1
+            }
+        }
+        let bit = |v: TractVariable| l2.driven & (1 << v.index()) != 0;
+        l2.velic_cm2 = bit(TractVariable::Velic).then(|| l2.z[TractVariable::Velic.index()]);
+        l2.glottal_cm2 = bit(TractVariable::Glottal).then(|| l2.z[TractVariable::Glottal.index()]);
+
+        // (Σ Jᵀ J / u² + ρ S⁻²) dx = Σ Jᵀ e / u² − ρ S⁻² offset, over the driven variables.
+        let mut a = [[0.0f32; INPUTS]; INPUTS];
+        let mut b = [0.0f32; INPUTS];
+        for k in 0..INPUTS {
+            let s2 = model.scale[k] * model.scale[k];
+            a[k][k] = NEUTRAL_PULL / s2;
+            b[k] = -NEUTRAL_PULL / s2 * l2.offset[k];
+        }
+        let mut any = false;
+        for r in 0..OUTPUTS {
+            if l2.driven & (1 << r) == 0 {
+                continue;
+            }
+            any = true;
+            let u2 = 1.0 / (TRACT_UNIT[r] * TRACT_UNIT[r]);
+            let e = l2.z[r] - y[r];
+            for k in 0..INPUTS {
+                b[k] += jac[r][k] * e * u2;
+                for m in 0..INPUTS {
+                    a[k][m] += jac[r][k] * jac[r][m] * u2;
+                }
+            }
+        }
+        if any || l2.offset.iter().any(|&o| o != 0.0) {
+            let dx = solve(a, b);
+            for k in 0..INPUTS {
+                let lim = MAX_OFFSET_SCALES * model.scale[k];
+                l2.offset[k] = (l2.offset[k] + dx[k]).clamp(-lim, lim);
+            }
+        }
+        l2.engaged = l2.driven != 0;
+        if !l2.engaged {
+            l2.offset = [0.0; INPUTS];
+        }
     }
 
     fn commands<const G: usize, const B: usize>(
@@ -349,7 +562,20 @@ impl Controller {
         score: &Score<G, B>,
         t_s: f32,
     ) -> (MotorCommand, Phonation) {
-        let v = |k: usize| self.channels[k].value;
+        let l2 = &self.level2;
+        let mut value: [f32; CHANNELS] = core::array::from_fn(|k| self.channels[k].value);
+        if l2.engaged {
+            for k in 0..INPUTS {
+                value[input_channel(k)] += l2.offset[k];
+            }
+            if let Some(v) = l2.velic_cm2 {
+                value[VELUM] = v;
+            }
+            if let Some(g) = l2.glottal_cm2 {
+                value[ABDUCTION] = g;
+            }
+        }
+        let v = |k: usize| value[k];
         let mut art = Articulator::ALL.map(|a| v(channel(a)));
         art[Articulator::Velum.index()] = art[Articulator::Velum.index()].max(0.0);
         let cmd = MotorCommand::new(core::array::from_fn(v), art);
@@ -365,6 +591,30 @@ impl Controller {
         .clamped();
         (cmd, phon)
     }
+}
+
+/// Solves the symmetric positive definite `a x = b` by Gaussian elimination (no pivoting needed:
+/// the diagonal is at least the neutral pull).
+fn solve(mut a: [[f32; INPUTS]; INPUTS], mut b: [f32; INPUTS]) -> [f32; INPUTS] {
+    for c in 0..INPUTS {
+        let p = a[c][c];
+        for r in c + 1..INPUTS {
+            let f = a[r][c] / p;
+            for k in c..INPUTS {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0f32; INPUTS];
+    for r in (0..INPUTS).rev() {
+        let mut s = b[r];
+        for k in r + 1..INPUTS {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = s / a[r][r];
+    }
+    x
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 //! at most [`MAX_DURATION_S`].
 
 use crate::phonation::{MAX_F0_HZ, MAX_LUNG_PRESSURE_PA, MIN_F0_HZ};
+use crate::tract::{TRACT_VARIABLES, TractVariable};
 use core::fmt;
 use heapless::Vec;
 
@@ -165,6 +166,110 @@ pub enum Target {
     /// A value: the port area on the velum tier, the glottal abduction on the glottis tier,
     /// cm².
     Value(f32),
+    /// Values of tract variables (level 2 of the controller, `docs/hierarchy.md`).
+    Tract(TractTarget),
+}
+
+/// The range a tract-variable target may ask for, in the variable's unit.
+pub const fn tract_range(v: TractVariable) -> (f32, f32) {
+    match v {
+        TractVariable::LipAperture => (-10.0, 40.0),
+        TractVariable::LipProtrusion => (-10.0, 20.0),
+        TractVariable::TipLocation | TractVariable::BodyLocation => (0.0, 18.0),
+        TractVariable::TipDegree | TractVariable::BodyDegree => (-5.0, 40.0),
+        TractVariable::Velic => (0.0, MAX_VELUM_CM2),
+        TractVariable::Glottal => (0.0, MAX_GLOTTIS_CM2),
+    }
+}
+
+/// The tract variables a gesture on `tier` may set: the lips LA and LP, the tongue tip TTCL and
+/// TTCD, the tongue body TBCL and TBCD, the velum VEL, the glottis GLO; a vowel any of the six
+/// that the tongue, jaw and lips make.
+pub const fn tier_sets(tier: Tier, v: TractVariable) -> bool {
+    use TractVariable as V;
+    match tier {
+        Tier::Vowel => !matches!(v, V::Velic | V::Glottal),
+        Tier::Lips => matches!(v, V::LipAperture | V::LipProtrusion),
+        Tier::TongueTip => matches!(v, V::TipLocation | V::TipDegree),
+        Tier::TongueBody => matches!(v, V::BodyLocation | V::BodyDegree),
+        Tier::Velum => matches!(v, V::Velic),
+        Tier::Glottis => matches!(v, V::Glottal),
+    }
+}
+
+/// A tract-variable target: a value for some of the tract variables, the gesture's weight in the
+/// blend with other gestures that set the same variable, and its damping ratio.
+///
+/// Each set variable moves as a damped second-order system toward its value,
+/// `z̈ = ω² (z* − z) − 2 ζ ω ż`, with `ω` from the gesture's transition (the time in which a
+/// critically damped system covers 95 % of a step: `ω = 4.744 / transition_s`) and `ζ` the
+/// damping ratio (1 by default: critically damped). Where gestures overlap on one variable the
+/// target is the weighted mean `Σ w z* / Σ w` (Saltzman & Munhall 1989's blending).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TractTarget {
+    values: [f32; TRACT_VARIABLES],
+    set: u8,
+    /// Weight in the blend, > 0. Default 1.
+    pub weight: f32,
+    /// Damping ratio ζ, > 0. Default 1 (critically damped).
+    pub damping: f32,
+}
+
+impl Default for TractTarget {
+    fn default() -> Self {
+        TractTarget::new()
+    }
+}
+
+impl TractTarget {
+    /// A target that sets nothing yet, weight 1, critically damped.
+    pub const fn new() -> Self {
+        TractTarget {
+            values: [0.0; TRACT_VARIABLES],
+            set: 0,
+            weight: 1.0,
+            damping: 1.0,
+        }
+    }
+
+    /// This target with `v` aimed at `value` (in `v`'s unit).
+    pub const fn with(mut self, v: TractVariable, value: f32) -> Self {
+        self.values[v as usize] = value;
+        self.set |= 1 << v as usize;
+        self
+    }
+
+    /// The value `v` aims at, if it is set.
+    pub const fn get(&self, v: TractVariable) -> Option<f32> {
+        if self.set & (1 << v as usize) != 0 {
+            Some(self.values[v as usize])
+        } else {
+            None
+        }
+    }
+
+    /// Whether no variable is set.
+    pub const fn is_empty(&self) -> bool {
+        self.set == 0
+    }
+
+    /// The set variables with their values, in [`TractVariable::ALL`] order.
+    pub fn iter(&self) -> impl Iterator<Item = (TractVariable, f32)> + '_ {
+        TractVariable::ALL
+            .into_iter()
+            .filter_map(|v| self.get(v).map(|x| (v, x)))
+    }
+}
+
+/// The natural frequency of a tract-variable gesture whose transition is `transition_s`,
+/// rad/s: a critically damped system covers 95 % of a step in `4.744 / ω` (at most 1000 rad/s
+/// for a transition of 0).
+pub fn tract_omega(transition_s: f32) -> f32 {
+    if transition_s > 4.744e-3 {
+        4.744 / transition_s
+    } else {
+        1000.0
+    }
 }
 
 /// One gesture on a tier.
@@ -289,6 +394,37 @@ pub enum ScoreError {
         /// Index.
         index: usize,
     },
+    /// A tract-variable target that sets nothing.
+    TractEmpty {
+        /// The tier.
+        tier: Tier,
+        /// Index.
+        index: usize,
+    },
+    /// A tract variable the tier does not own (see [`tier_sets`]).
+    TractNotOnTier {
+        /// The tier.
+        tier: Tier,
+        /// Index.
+        index: usize,
+        /// The variable.
+        variable: TractVariable,
+    },
+    /// A tract variable's value, a weight or a damping ratio out of range (or not finite).
+    TractOutOfRange {
+        /// The tier.
+        tier: Tier,
+        /// Index.
+        index: usize,
+        /// The key: a variable's name, `weight` or `damping`.
+        key: &'static str,
+        /// The value.
+        value: f32,
+        /// The accepted range.
+        min: f32,
+        /// Upper end.
+        max: f32,
+    },
     /// A transition longer than [`MAX_TRANSITION_S`].
     TransitionTooLong {
         /// The tier.
@@ -406,6 +542,37 @@ impl fmt::Display for ScoreError {
                 tier.name(),
                 index + 1
             ),
+            ScoreError::TractEmpty { tier, index } => write!(
+                f,
+                "{} #{}: a tract target must set at least one tract variable",
+                tier.name(),
+                index + 1
+            ),
+            ScoreError::TractNotOnTier {
+                tier,
+                index,
+                variable,
+            } => write!(
+                f,
+                "{} #{}: tract variable `{}` is not one the `{}` tier sets",
+                tier.name(),
+                index + 1,
+                variable.name(),
+                tier.name()
+            ),
+            ScoreError::TractOutOfRange {
+                tier,
+                index,
+                key,
+                value,
+                min,
+                max,
+            } => write!(
+                f,
+                "{} #{}: `{key}` is {value}, it must be a finite number within {min}..{max}",
+                tier.name(),
+                index + 1
+            ),
             ScoreError::TransitionTooLong { tier, index, value } => write!(
                 f,
                 "{} #{}: transition {value} s is longer than {MAX_TRANSITION_S} s",
@@ -432,6 +599,8 @@ pub struct Score<const G: usize, const B: usize> {
     tiers: [Vec<Gesture, G>; 6],
     f0: Vec<Breakpoint, B>,
     lung: Vec<Breakpoint, B>,
+    /// Some gesture has a [`Target::Tract`].
+    tract: bool,
 }
 
 impl<const G: usize, const B: usize> Default for Score<G, B> {
@@ -462,6 +631,39 @@ fn check_time(place: Place, index: usize, field: Field, v: f32) -> Result<(), Sc
     Ok(())
 }
 
+fn check_tract(tier: Tier, index: usize, tt: &TractTarget) -> Result<(), ScoreError> {
+    if tt.is_empty() {
+        return Err(ScoreError::TractEmpty { tier, index });
+    }
+    let out = |key, value, (min, max): (f32, f32)| ScoreError::TractOutOfRange {
+        tier,
+        index,
+        key,
+        value,
+        min,
+        max,
+    };
+    for (v, x) in tt.iter() {
+        if !tier_sets(tier, v) {
+            return Err(ScoreError::TractNotOnTier {
+                tier,
+                index,
+                variable: v,
+            });
+        }
+        let (min, max) = tract_range(v);
+        if !(x.is_finite() && (min..=max).contains(&x)) {
+            return Err(out(v.name(), x, (min, max)));
+        }
+    }
+    for (key, x) in [("weight", tt.weight), ("damping", tt.damping)] {
+        if !(x.is_finite() && x > 0.0 && x <= 100.0) {
+            return Err(out(key, x, (0.0, 100.0)));
+        }
+    }
+    Ok(())
+}
+
 impl<const G: usize, const B: usize> Score<G, B> {
     /// An empty score.
     pub const fn new() -> Self {
@@ -476,6 +678,7 @@ impl<const G: usize, const B: usize> Score<G, B> {
             ],
             f0: Vec::new(),
             lung: Vec::new(),
+            tract: false,
         }
     }
 
@@ -543,6 +746,9 @@ impl<const G: usize, const B: usize> Score<G, B> {
                 });
             }
         }
+        if let Target::Tract(tt) = g.target {
+            check_tract(tier, index, &tt)?;
+        }
         if let Some(prev) = list.last()
             && g.start_s < prev.end_s
         {
@@ -555,7 +761,17 @@ impl<const G: usize, const B: usize> Score<G, B> {
         }
         self.tiers[tier.index()]
             .push(g)
-            .map_err(|_| ScoreError::Full { place, capacity: G })
+            .map_err(|_| ScoreError::Full { place, capacity: G })?;
+        if matches!(g.target, Target::Tract(_)) {
+            self.tract = true;
+        }
+        Ok(())
+    }
+
+    /// Whether any gesture has a tract-variable target (the controller's level 2 runs only
+    /// then).
+    pub const fn has_tract_targets(&self) -> bool {
+        self.tract
     }
 
     /// Appends a breakpoint to `contour`, after the ones already there.

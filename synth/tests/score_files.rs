@@ -26,6 +26,7 @@ fn posture(g: &Gesture) -> &'static str {
     match g.target {
         Target::Posture(PostureId(i)) => NAMES[i as usize],
         Target::Value(v) => panic!("a posture, not {v}"),
+        Target::Tract(tt) => panic!("a posture, not {tt:?}"),
     }
 }
 

@@ -38,6 +38,7 @@ fn name(t: Target) -> String {
     match t {
         Target::Posture(PostureId(i)) => NAMES[i as usize].to_owned(),
         Target::Value(v) => format!("{v}"),
+        Target::Tract(tt) => format!("{tt:?}"),
     }
 }
 

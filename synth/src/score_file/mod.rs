@@ -34,8 +34,9 @@ use schema::{BreakpointDoc, GestureDoc, ScoreDoc, TargetDoc};
 use std::path::Path;
 use tractus_core::score::{
     Breakpoint, Contour, Field, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Score,
-    ScoreError, TIERS, Target, Tier,
+    ScoreError, TIERS, Target, Tier, TractTarget, tier_sets,
 };
+use tractus_core::tract::TractVariable;
 
 /// Most gestures per tier a score file may hold.
 pub const MAX_GESTURES_PER_TIER: usize = 4096;
@@ -499,7 +500,7 @@ fn gesture_raw(g: &GestureDoc, field: Field) -> f64 {
         Field::Transition => g.transition_s,
         Field::Value => match g.target {
             TargetDoc::Number(v) => v,
-            TargetDoc::Name(_) => f64::NAN,
+            TargetDoc::Name(_) | TargetDoc::Table(_) => f64::NAN,
         },
     }
 }
@@ -601,6 +602,33 @@ fn gesture_fault(tier: Tier, index: usize, docs: &[GestureDoc], e: ScoreError) -
             Spot::gesture(tier, index, None),
             format!("more than {capacity} gestures on one tier"),
         ),
+        ScoreError::TractEmpty { .. } => Fault::new(
+            spot("target"),
+            format!(
+                "the tract target sets no tract variable (the `{}` tier sets {})",
+                tier.name(),
+                tier_variables(tier)
+            ),
+        ),
+        ScoreError::TractNotOnTier { variable, .. } => Fault::new(
+            spot("target"),
+            format!(
+                "tract variable `{}` is not one the `{}` tier sets (it sets {})",
+                variable.name(),
+                tier.name(),
+                tier_variables(tier)
+            ),
+        ),
+        ScoreError::TractOutOfRange {
+            key,
+            value,
+            min,
+            max,
+            ..
+        } => Fault::new(
+            spot("target"),
+            format!("`{key}` = {value} in the target is outside {min}..{max}"),
+        ),
         other => Fault::new(Spot::gesture(tier, index, None), other.to_string()),
     }
 }
@@ -676,6 +704,60 @@ fn breakpoint_fault(
     }
 }
 
+/// The tract variables `tier` sets, as a message lists them.
+fn tier_variables(tier: Tier) -> String {
+    let names: Vec<String> = TractVariable::ALL
+        .iter()
+        .filter(|&&v| tier_sets(tier, v))
+        .map(|v| format!("`{}`", v.name()))
+        .collect();
+    names.join(", ")
+}
+
+/// The tract target of a target table: tract variables by name, `weight` and `damping`.
+fn tract_target(
+    tier: Tier,
+    index: usize,
+    entries: &[(String, f64)],
+) -> std::result::Result<Target, Fault> {
+    let spot = || Spot::gesture(tier, index, Some("target"));
+    let mut tt = TractTarget::new();
+    for (key, value) in entries {
+        let x = *value as f32;
+        if !x.is_finite() {
+            return Err(Fault::new(spot(), not_finite(key, *value)));
+        }
+        match key.as_str() {
+            "weight" => tt.weight = x,
+            "damping" => tt.damping = x,
+            name => match TractVariable::from_name(name) {
+                Some(v) => tt = tt.with(v, x),
+                None => {
+                    let keys = TractVariable::ALL
+                        .map(TractVariable::name)
+                        .into_iter()
+                        .chain(["weight", "damping"]);
+                    let hint = match nearest(name, keys) {
+                        Some(n) => format!(" — did you mean `{n}`?"),
+                        None => String::new(),
+                    };
+                    return Err(Fault::new(
+                        spot(),
+                        format!(
+                            "unknown key {} in a tract target{hint} (the `{}` tier sets {}; \
+                             `weight` and `damping` are optional)",
+                            quoted(name),
+                            tier.name(),
+                            tier_variables(tier)
+                        ),
+                    ));
+                }
+            },
+        }
+    }
+    Ok(Target::Tract(tt))
+}
+
 /// Builds and validates the score of a parsed document.
 fn build<L: PostureNames + ?Sized>(
     doc: &ScoreDoc,
@@ -727,6 +809,7 @@ fn build<L: PostureNames + ?Sized>(
                     }
                 },
                 TargetDoc::Number(v) => Target::Value(*v as f32),
+                TargetDoc::Table(entries) => tract_target(tier, index, entries)?,
             };
             let gesture = Gesture {
                 start_s: g.start_s as f32,

@@ -106,18 +106,34 @@ pub(crate) enum TargetDoc {
     Name(String),
     /// A number, cm².
     Number(f64),
+    /// A table of tract-variable values (and `weight`, `damping`), in file order.
+    Table(Vec<(String, f64)>),
 }
 
 impl<'de> Deserialize<'de> for TargetDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
-        impl Visitor<'_> for V {
+        impl<'de> Visitor<'de> for V {
             type Value = TargetDoc;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str(
-                    "a posture name (a string) or, on `velum` and `glottis`, an area in cm² \
-                     (a number)",
+                    "a posture name (a string), on `velum` and `glottis` an area in cm² (a \
+                     number), or a table of tract-variable values",
                 )
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<TargetDoc, A::Error> {
+                let mut entries: Vec<(String, f64)> = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    if entries.iter().any(|(k, _)| *k == key) {
+                        return Err(de::Error::custom(format!(
+                            "{} appears twice in the target",
+                            super::quoted(&key)
+                        )));
+                    }
+                    let value: f64 = map.next_value()?;
+                    entries.push((key, value));
+                }
+                Ok(TargetDoc::Table(entries))
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<TargetDoc, E> {
                 Ok(TargetDoc::Name(v.to_owned()))

@@ -39,14 +39,39 @@ fn toml_string(s: &str) -> String {
     out
 }
 
-/// The text of a target: a quoted posture name or a number.
+/// The text of a target: a quoted posture name, a number, or a table of tract variables (JSON
+/// or TOML inline, by `quote`'s format).
 fn target_text<L: PostureNames + ?Sized>(
     target: Target,
     lib: &L,
-    quote: fn(&str) -> String,
+    format: Format,
 ) -> Result<String> {
+    let quote: fn(&str) -> String = match format {
+        Format::Json => json_string,
+        Format::Toml => toml_string,
+    };
     match target {
         Target::Value(v) => Ok(number(v)),
+        Target::Tract(tt) => {
+            let json = format == Format::Json;
+            let (sep, open, close) = if json {
+                (": ", "{", "}")
+            } else {
+                (" = ", "{ ", " }")
+            };
+            let key = |k: &str| if json { json_string(k) } else { k.to_string() };
+            let mut parts: Vec<String> = tt
+                .iter()
+                .map(|(v, x)| format!("{}{sep}{}", key(v.name()), number(x)))
+                .collect();
+            if tt.weight != 1.0 {
+                parts.push(format!("{}{sep}{}", key("weight"), number(tt.weight)));
+            }
+            if tt.damping != 1.0 {
+                parts.push(format!("{}{sep}{}", key("damping"), number(tt.damping)));
+            }
+            Ok(format!("{open}{}{close}", parts.join(", ")))
+        }
         Target::Posture(id) => lib.name(id).map(quote).ok_or_else(|| {
             Error::Internal(format!(
                 "posture {} is not in the posture library ({} postures)",
@@ -79,7 +104,7 @@ pub fn to_json<const G: usize, const B: usize, L: PostureNames + ?Sized>(
                     "      {{\"start_s\": {}, \"end_s\": {}, \"target\": {}, \"transition_s\": {}}}{}",
                     number(g.start_s),
                     number(g.end_s),
-                    target_text(g.target, lib, json_string)?,
+                    target_text(g.target, lib, Format::Json)?,
                     number(g.transition_s),
                     if i + 1 < gestures.len() { "," } else { "" }
                 );
@@ -147,7 +172,7 @@ pub fn to_toml<const G: usize, const B: usize, L: PostureNames + ?Sized>(
                     "  {{ start_s = {}, end_s = {}, target = {}, transition_s = {} }},",
                     number(g.start_s),
                     number(g.end_s),
-                    target_text(g.target, lib, toml_string)?,
+                    target_text(g.target, lib, Format::Toml)?,
                     number(g.transition_s)
                 );
             }

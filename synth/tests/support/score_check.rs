@@ -31,6 +31,18 @@ pub fn assert_invariants(s: &HostScore, names: &[&str]) {
                     let max = tier.max_value().expect("a value only on velum and glottis");
                     assert!(v.is_finite() && (0.0..=max).contains(&v), "{v}");
                 }
+                Target::Tract(tt) => {
+                    assert!(!tt.is_empty(), "{tt:?}");
+                    for (var, x) in tt.iter() {
+                        let (lo, hi) = tractus_core::score::tract_range(var);
+                        assert!(
+                            tractus_core::score::tier_sets(tier, var),
+                            "{tier:?} {var:?}"
+                        );
+                        assert!(x.is_finite() && (lo..=hi).contains(&x), "{var:?} {x}");
+                    }
+                    assert!(tt.weight > 0.0 && tt.damping > 0.0, "{tt:?}");
+                }
             }
         }
     }
