@@ -34,8 +34,22 @@
 //! over its own transition, and a channel the new score leaves at rest moves back over the
 //! carry-over time.
 //!
+//! **Level 2: tract-variable targets** (`docs/hierarchy.md`). A gesture whose target is
+//! [`Target::Tract`] sets no channel at level 1; instead each tract variable it sets is planned
+//! as a damped second-order system, `z̈ = ω² (z* − z) − 2 ζ ω ż` (backward Euler, ω =
+//! [`tract_omega`] of the gesture's transition, ζ its damping ratio, 1 by default), starting from
+//! the forward model's value at the present commands; overlapping gestures on one variable blend
+//! by weight. Each frame the shaping commands (λ, jaw, lips, larynx) get an offset from level 1's
+//! values by one damped Gauss–Newton step on the learned forward model ([`crate::forward`]):
+//! `(Σ Jᵀ J / u² + ρ S⁻²) dx = Σ Jᵀ (z − ŷ) / u² − ρ S⁻² offset`, over the driven variables, with
+//! `u` 1 mm (0.1 cm for locations), `S` the model's input scales and ρ a weak pull back to level
+//! 1's commands (the neutral attractor of Saltzman & Munhall 1989). After its gesture a variable
+//! is planned back to level 1's value at the same pace, then handed back. VEL and GLO set the
+//! velum and abduction channels directly. A score without tract targets never runs this (the
+//! golden digests hold), and it costs nothing there.
+//!
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
-//! value, position and rate per channel.
+//! value, position and rate per channel, and level 2's plans and offsets.
 
 use crate::articulators::{ARTICULATORS, Articulator};
 use crate::command::MotorCommand;

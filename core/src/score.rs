@@ -6,8 +6,8 @@
 //! contours, f0 and lung pressure, given as time/value breakpoints.
 //!
 //! A [`Gesture`] is active from `start_s` to `end_s` (s); it aims at a [`Target`] — a posture of
-//! the posture library or, on the velum and glottis tiers, a value (port area, glottal
-//! abduction, cm²) — and reaches it over `transition_s`, the time of the constant-rate shift of
+//! the posture library, on the velum and glottis tiers a value (port area, glottal abduction,
+//! cm²), or values of tract variables ([`TractTarget`], the controller's level 2) — and reaches it over `transition_s`, the time of the constant-rate shift of
 //! its commands (Payan & Perrier 1997). Gestures on one tier are ordered and never overlap;
 //! gestures on different tiers overlap freely, and the controller blends them (a consonant on
 //! `tongue_body` takes over the muscles it needs from the vowel underneath, then hands them

@@ -4,8 +4,9 @@
 //! articulatory phonology of Browman & Goldstein (1992): gesture tiers `vowel`, `lips`,
 //! `tongue_tip`, `tongue_body`, `velum`, `glottis`, each a time-ordered list of gestures
 //! `{start_s, end_s, target, transition_s}`, and two contours, `f0_hz` and `lung_pressure_pa`,
-//! as time/value breakpoints. Every field name carries its unit. A `target` is a posture name
-//! or, on `velum` and `glottis` only, an area in cm². `docs/scores.md` documents the format
+//! as time/value breakpoints. Every field name carries its unit. A `target` is a posture name,
+//! on `velum` and `glottis` only an area in cm², or a table of tract-variable values
+//! (`{"tbcd_mm": 2.0, "weight": 1.0}`, [`tractus_core::score::TractTarget`]). `docs/scores.md` documents the format
 //! with a complete example in each syntax.
 //!
 //! Reading is strict. serde refuses malformed text, wrong types, missing and unknown fields;
