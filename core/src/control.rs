@@ -41,9 +41,10 @@
 //! the forward model's value at the present commands; overlapping gestures on one variable blend
 //! by weight. Each frame the shaping commands (λ, jaw, lips, larynx) get an offset from level 1's
 //! values by one damped Gauss–Newton step on the learned forward model ([`crate::forward`]):
-//! `(Σ Jᵀ J / u² + ρ S⁻²) dx = Σ Jᵀ (z − ŷ) / u² − ρ S⁻² offset`, over the driven variables, with
-//! `u` 1 mm (0.1 cm for locations), `S` the model's input scales and ρ a weak pull back to level
-//! 1's commands (the neutral attractor of Saltzman & Munhall 1989). After its gesture a variable
+//! the new offset `w` minimises `|J w − (z − ŷ + J offset)|²/u² + ρ |S⁻¹ w|²` over the driven
+//! variables, `w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J offset)` (one equation per driven
+//! variable), with `u` 1 mm (0.1 cm for locations), `S` the model's input scales and ρ a weak
+//! pull back to level 1's commands (the neutral attractor of Saltzman & Munhall 1989). After its gesture a variable
 //! is planned back to level 1's value at the same pace, then handed back. VEL and GLO set the
 //! velum and abduction channels directly. A score without tract targets never runs this (the
 //! golden digests hold), and it costs nothing there.
@@ -468,7 +469,10 @@ impl Controller {
 
     /// Level 2 (see `docs/hierarchy.md`): moves each driven tract variable's plan one frame
     /// along its damped second-order system and takes one damped Gauss–Newton step of the
-    /// shaping commands' offset so that the forward model's prediction follows the plan.
+    /// shaping commands' offset so that the forward model's prediction follows the plan. Kept
+    /// out of line, so that level 1's frame (all that posture scores run) is compiled as without
+    /// it.
+    #[inline(never)]
     fn level2_frame<const G: usize, const B: usize>(
         &mut self,
         score: &Score<G, B>,
@@ -535,34 +539,47 @@ impl Controller {
         l2.velic_cm2 = bit(TractVariable::Velic).then(|| l2.z[TractVariable::Velic.index()]);
         l2.glottal_cm2 = bit(TractVariable::Glottal).then(|| l2.z[TractVariable::Glottal.index()]);
 
-        // (Σ Jᵀ J / u² + ρ S⁻²) dx = Σ Jᵀ e / u² − ρ S⁻² offset, over the driven variables.
-        let mut a = [[0.0f32; INPUTS]; INPUTS];
-        let mut b = [0.0f32; INPUTS];
-        for k in 0..INPUTS {
-            let s2 = model.scale[k] * model.scale[k];
-            a[k][k] = NEUTRAL_PULL / s2;
-            b[k] = -NEUTRAL_PULL / s2 * l2.offset[k];
-        }
-        let mut any = false;
+        // The offset w = offset + dx minimises |J w − (z − ŷ + J offset)|²/u² + ρ |S⁻¹ w|² over
+        // the driven variables: w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J offset), a system of
+        // one equation per driven variable.
+        let mut rows = [0usize; OUTPUTS];
+        let mut m = 0;
         for r in 0..OUTPUTS {
-            if l2.driven & (1 << r) == 0 {
-                continue;
-            }
-            any = true;
-            let u2 = 1.0 / (TRACT_UNIT[r] * TRACT_UNIT[r]);
-            let e = l2.z[r] - y[r];
-            for k in 0..INPUTS {
-                b[k] += jac[r][k] * e * u2;
-                for m in 0..INPUTS {
-                    a[k][m] += jac[r][k] * jac[r][m] * u2;
-                }
+            if l2.driven & (1 << r) != 0 {
+                rows[m] = r;
+                m += 1;
             }
         }
-        if any || l2.offset.iter().any(|&o| o != 0.0) {
-            let dx = solve(a, b);
+        if m > 0 || l2.offset.iter().any(|&o| o != 0.0) {
+            let s2: [f32; INPUTS] = core::array::from_fn(|k| model.scale[k] * model.scale[k]);
+            let mut a = [[0.0f32; OUTPUTS]; OUTPUTS];
+            let mut b = [0.0f32; OUTPUTS];
+            for i in 0..m {
+                let ri = rows[i];
+                let mut rhs = l2.z[ri] - y[ri];
+                for k in 0..INPUTS {
+                    rhs += jac[ri][k] * l2.offset[k];
+                }
+                b[i] = rhs;
+                for j in i..m {
+                    let rj = rows[j];
+                    let mut v = 0.0;
+                    for k in 0..INPUTS {
+                        v += jac[ri][k] * s2[k] * jac[rj][k];
+                    }
+                    a[i][j] = v;
+                    a[j][i] = v;
+                }
+                a[i][i] += NEUTRAL_PULL * TRACT_UNIT[ri] * TRACT_UNIT[ri];
+            }
+            let lam = solve(a, b, m);
             for k in 0..INPUTS {
+                let mut w = 0.0;
+                for i in 0..m {
+                    w += jac[rows[i]][k] * lam[i];
+                }
                 let lim = MAX_OFFSET_SCALES * model.scale[k];
-                l2.offset[k] = (l2.offset[k] + dx[k]).clamp(-lim, lim);
+                l2.offset[k] = (s2[k] * w).clamp(-lim, lim);
             }
         }
         l2.engaged = l2.driven != 0;
@@ -607,23 +624,24 @@ impl Controller {
     }
 }
 
-/// Solves the symmetric positive definite `a x = b` by Gaussian elimination (no pivoting needed:
-/// the diagonal is at least the neutral pull).
-fn solve(mut a: [[f32; INPUTS]; INPUTS], mut b: [f32; INPUTS]) -> [f32; INPUTS] {
-    for c in 0..INPUTS {
+/// Solves the first `n` equations of the symmetric positive definite `a x = b` by Gaussian
+/// elimination (no pivoting needed: the diagonal holds the neutral pull).
+fn solve(mut a: [[f32; OUTPUTS]; OUTPUTS], mut b: [f32; OUTPUTS], n: usize) -> [f32; OUTPUTS] {
+    let n = n.min(OUTPUTS);
+    for c in 0..n {
         let p = a[c][c];
-        for r in c + 1..INPUTS {
+        for r in c + 1..n {
             let f = a[r][c] / p;
-            for k in c..INPUTS {
+            for k in c..n {
                 a[r][k] -= f * a[c][k];
             }
             b[r] -= f * b[c];
         }
     }
-    let mut x = [0.0f32; INPUTS];
-    for r in (0..INPUTS).rev() {
+    let mut x = [0.0f32; OUTPUTS];
+    for r in (0..n).rev() {
         let mut s = b[r];
-        for k in r + 1..INPUTS {
+        for k in r + 1..n {
             s -= a[r][k] * x[k];
         }
         x[r] = s / a[r][r];

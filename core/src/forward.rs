@@ -54,6 +54,10 @@ pub const INPUTS: usize = MUSCLES + 5;
 /// Number of tract-variable outputs (the first six of [`crate::tract::TractVariable::ALL`]).
 pub const OUTPUTS: usize = 6;
 
+/// A local model whose weight is below `exp(−NEGLIGIBLE)` (1.2·10⁻⁴) of the nearest centre's is
+/// left out of the blend.
+pub const NEGLIGIBLE: f32 = 9.0;
+
 /// An input of the model: a muscle's λ shift (index `0..MUSCLES`) or an articulator command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Input {
@@ -133,8 +137,8 @@ impl Model<'_> {
         let mut total = 0.0;
         for (i, l) in self.locals[..n].iter().enumerate() {
             let e = d2[i] - best;
-            if e > 30.0 {
-                continue; // weight below 1e-13 of the nearest
+            if e > NEGLIGIBLE {
+                continue;
             }
             let w = libm::expf(-e);
             total += w;
