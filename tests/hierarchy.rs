@@ -301,11 +301,11 @@ fn a_tract_target_from_rest_reaches_the_lips_and_the_tongue_body() {
                        "tbcl_cm": 5.1, "tbcd_mm": 2.0}}]}}"#,
     );
     let at = |name| value_at(&tr, name, 0.4);
-    // From rest (LA 8 mm, TBCD 10.8 mm): measured LA 24.1, LP −1.58, TTCL 2.07, TBCD 2.25.
-    assert!((at("la_mm") - 25.0).abs() < 1.5, "LA {}", at("la_mm"));
+    // From rest (LA 8 mm, TBCD 10.8 mm): measured LA 25.0, LP −1.59, TTCL 2.10, TBCD 2.13.
+    assert!((at("la_mm") - 25.0).abs() < 0.5, "LA {}", at("la_mm"));
     assert!((at("lp_mm") + 1.6).abs() < 0.3, "LP {}", at("lp_mm"));
     assert!((at("ttcl_cm") - 2.1).abs() < 0.3, "TTCL {}", at("ttcl_cm"));
-    assert!((at("tbcd_mm") - 2.0).abs() < 0.6, "TBCD {}", at("tbcd_mm"));
+    assert!((at("tbcd_mm") - 2.0).abs() < 0.4, "TBCD {}", at("tbcd_mm"));
     assert!(value_at(&tr, "tbcd_mm", 0.0) > 10.0);
 }
 

@@ -127,7 +127,7 @@ const TRACT_UNIT: [f32; OUTPUTS] = [1.0, 1.0, 0.1, 1.0, 0.1, 1.0];
 const NEUTRAL_PULL: f32 = 0.01;
 
 /// Level 2 may move a shaping command this many of the model's input scales from level 1's.
-const MAX_OFFSET_SCALES: f32 = 8.0;
+const MAX_OFFSET_SCALES: f32 = 20.0;
 
 /// Level 2's state: the tract variables' planned trajectories and the commands' offset from
 /// level 1's.
@@ -912,5 +912,75 @@ mod tests {
             .map(|k| c.frame(&s, k as f32 * 0.001, 0.001).0)
             .collect();
         assert_eq!(a, b);
+    }
+
+    /// A forward model in which LA is the lip-aperture command and nothing else moves.
+    const LIPS: [forward::Local; 1] = [forward::Local {
+        name: "lips",
+        centre: [0.0; INPUTS],
+        tract: [0.0; OUTPUTS],
+        jacobian: {
+            let mut j = [[0.0; INPUTS]; OUTPUTS];
+            j[0][MUSCLES + 2] = 1.0;
+            j
+        },
+    }];
+    const LIPS_MODEL: forward::Model<'static> = forward::Model {
+        scale: [1.0; INPUTS],
+        width: 1.0,
+        locals: &LIPS,
+    };
+
+    #[test]
+    fn a_tract_target_is_a_critically_damped_plan_the_commands_follow() {
+        use crate::score::TractTarget;
+        let mut s: Score<8, 8> = Score::new();
+        s.push_gesture(
+            Tier::Lips,
+            Gesture {
+                start_s: 0.0,
+                end_s: 0.3,
+                target: Target::Tract(TractTarget::new().with(TractVariable::LipAperture, 20.0)),
+                transition_s: 0.1,
+            },
+        )
+        .unwrap();
+        assert!(s.has_tract_targets());
+        let mut c = Controller::new(LIB, &rest()).with_forward_model(LIPS_MODEL);
+        let dt = 0.001;
+        let w = tract_omega(0.1);
+        let mut worst = 0.0f32;
+        let mut last = 0.0;
+        for k in 1..=800 {
+            let t = k as f32 * dt;
+            let la = c.frame(&s, t, dt).0.lip_aperture_mm;
+            if t < 0.3 {
+                // From rest (10 mm) toward 20 mm: 10 + 10 (1 − (1 + ωt) e^(−ωt)), up to the
+                // backward-Euler integration's error at this step.
+                let want = 10.0 + 10.0 * (1.0 - (1.0 + w * t) * libm::expf(-w * t));
+                worst = worst.max((la - want).abs());
+                assert!(la >= last - 1e-5, "monotone at {t}: {la} after {last}");
+            }
+            last = la;
+        }
+        assert!(
+            worst < 0.3,
+            "largest departure from the analytic plan {worst} mm"
+        );
+        // After the gesture the aperture goes back to level 1's (rest, 10 mm) over the same
+        // dynamics, and level 2 lets go.
+        assert!((last - 10.0).abs() < 1e-3, "{last}");
+        assert!(!c.level2.engaged);
+    }
+
+    #[test]
+    fn a_score_without_tract_targets_never_engages_level_2() {
+        let s = vcv();
+        assert!(!s.has_tract_targets());
+        let mut c = Controller::new(LIB, &rest()).with_forward_model(LIPS_MODEL);
+        for k in 1..=700 {
+            c.frame(&s, k as f32 * 0.001, 0.001);
+            assert_eq!(c.level2, Level2::IDLE);
+        }
     }
 }
