@@ -17,7 +17,10 @@
 //!   neutral tract, port 1 cm²) on the finest grid, 40 oral and 20 nasal sections
 //!   (`workloads::voice_finest`), at the best loop the CPU has.
 //! - `pipeline`: the whole `Synthesizer` (controller, plant, geometry, acoustics) at 44.1 kHz
-//!   on the 3 s utterance \[aka ama asa\] of `workloads::utterance`, in blocks of 64 samples.
+//!   on the 3 s utterance \[aka ama asa\] of `workloads::utterance`, in blocks of 64 samples;
+//! - `pipeline-tract`: the same with the vowel aimed at tract variables
+//!   (`workloads::utterance_tract`), so that the controller's level 2 runs through the whole
+//!   score (`docs/hierarchy.md`).
 //!
 //! The work happens inside `run_workload`, `run_workload_voice` and `run_workload_pipeline`:
 //! callgrind counts only inside these, by `--toggle-collect`.
@@ -168,14 +171,18 @@ fn main() {
                 std::mem::size_of::<Voice>()
             );
         }
-        "pipeline" => {
+        "pipeline" | "pipeline-tract" => {
             let mut synth = workloads::synthesizer();
-            let score = workloads::utterance();
+            let score = if workload == "pipeline-tract" {
+                workloads::utterance_tract()
+            } else {
+                workloads::utterance()
+            };
             let samples = (seconds * f64::from(workloads::FS)).round() as usize;
             let acc = run_workload_pipeline(&mut synth, &score, samples);
             black_box(acc);
             println!(
-                "pipeline: {samples} samples at {} Hz of a {} s score, {} frames, plant fault \
+                "{workload}: {samples} samples at {} Hz of a {} s score, {} frames, plant fault \
                  {:?}, voice fault {:?}, synthesizer {} bytes",
                 workloads::FS,
                 workloads::UTTERANCE_S,
@@ -188,7 +195,7 @@ fn main() {
         other => {
             eprintln!(
                 "budget: unknown workload {other:?}; known: plant, voice, voice-portable, \
-                 voice-nasal, pipeline"
+                 voice-nasal, pipeline, pipeline-tract"
             );
             std::process::exit(2);
         }

@@ -203,6 +203,43 @@ pub fn utterance() -> UtteranceScore {
     s
 }
 
+/// [`utterance`] with its vowel aimed at tract variables instead of the [a] posture: those the
+/// [a] posture gives (LA 25 mm, LP −5 mm, TTCL 1.0 cm, TTCD 22.6 mm, TBCL 10.3 cm, TBCD 4.4 mm,
+/// `docs/hierarchy.md`), so that the controller's level 2 drives six tract variables through the
+/// whole score, under the consonants' postures.
+pub fn utterance_tract() -> UtteranceScore {
+    use tractus_core::score::TractTarget;
+    use tractus_core::tract::TractVariable as V;
+    let posture_score = utterance();
+    let mut s = UtteranceScore::new();
+    let a = TractTarget::new()
+        .with(V::LipAperture, 25.0)
+        .with(V::LipProtrusion, -5.0)
+        .with(V::TipLocation, 1.0)
+        .with(V::TipDegree, 22.6)
+        .with(V::BodyLocation, 10.3)
+        .with(V::BodyDegree, 4.4);
+    for tier in tractus_core::score::TIERS {
+        for g in posture_score.gestures(tier) {
+            let g = if tier == Tier::Vowel {
+                Gesture {
+                    target: Target::Tract(a),
+                    ..*g
+                }
+            } else {
+                *g
+            };
+            s.push_gesture(tier, g).expect("gesture");
+        }
+    }
+    for c in [Contour::F0, Contour::LungPressure] {
+        for bp in posture_score.breakpoints(c) {
+            s.push_breakpoint(c, *bp).expect("breakpoint");
+        }
+    }
+    s
+}
+
 /// The synthesizer of the `pipeline` workload: the generic speaker, the fitted postures, the
 /// aerodynamic source at [`FS`], the default plant.
 pub fn synthesizer() -> Synthesizer {
