@@ -432,3 +432,44 @@ fn bad_tract_targets_are_refused_where_they_are() {
     let e = refused(r#"{"la_mm": 1, "la_mm": 2}"#);
     assert!(e.contains("appears twice"), "{e}");
 }
+
+#[test]
+fn tractus_score_shows_a_tract_target_and_refuses_a_bad_one_where_it_is() {
+    let dir = cli::scratch_dir("hier-score");
+    let good = cli::write(
+        &dir,
+        "good.json",
+        r#"{"tiers": {"tongue_body": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+            "target": {"tbcd_mm": 2.0, "tbcl_cm": 5.0, "weight": 2.0}}]}}"#,
+    );
+    let out = cli::tractus(&[
+        "score",
+        "--file",
+        good.to_str().unwrap(),
+        "--format",
+        "toml",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("target = { tbcl_cm = 5.0, tbcd_mm = 2.0, weight = 2.0 }"),
+        "{text}"
+    );
+    let bad = cli::write(
+        &dir,
+        "bad.toml",
+        "[tiers]\nlips = [\n  { start_s = 0.0, end_s = 0.5, transition_s = 0.1, target = { tbcd_mm = 2.0 } },\n]\n",
+    );
+    cli::assert_refused(
+        &["score", "--file", bad.to_str().unwrap()],
+        &[
+            "bad.toml:3:",
+            "tier `lips`, gesture 1",
+            "`tbcd_mm` is not one the `lips` tier sets",
+        ],
+    );
+}
