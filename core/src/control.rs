@@ -34,15 +34,32 @@
 //! over its own transition, and a channel the new score leaves at rest moves back over the
 //! carry-over time.
 //!
+//! **Level 2: tract-variable targets** (`docs/hierarchy.md`). A gesture whose target is
+//! [`Target::Tract`] sets no channel at level 1; instead each tract variable it sets is planned
+//! as a damped second-order system, `z̈ = ω² (z* − z) − 2 ζ ω ż` (backward Euler, ω =
+//! [`tract_omega`] of the gesture's transition, ζ its damping ratio, 1 by default), starting from
+//! the forward model's value at the present commands; overlapping gestures on one variable blend
+//! by weight. Each frame the shaping commands (λ, jaw, lips, larynx) get an offset from level 1's
+//! values by one damped Gauss–Newton step on the learned forward model ([`crate::forward`]):
+//! the new offset `w` minimises `|J w − (z − ŷ + J offset)|²/u² + ρ |S⁻¹ w|²` over the driven
+//! variables, `w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J offset)` (one equation per driven
+//! variable), with `u` 1 mm (0.1 cm for locations), `S` the model's input scales and ρ a weak
+//! pull back to level 1's commands (the neutral attractor of Saltzman & Munhall 1989). After its gesture a variable
+//! is planned back to level 1's value at the same pace, then handed back. VEL and GLO set the
+//! velum and abduction channels directly. A score without tract targets never runs this (the
+//! golden digests hold), and it costs nothing there.
+//!
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
-//! value, position and rate per channel.
+//! value, position and rate per channel, and level 2's plans and offsets.
 
 use crate::articulators::{ARTICULATORS, Articulator};
 use crate::command::MotorCommand;
+use crate::forward::{self, INPUTS, Input, OUTPUTS};
 use crate::muscle::MUSCLES;
 use crate::phonation::Phonation;
 use crate::postures::{Library, Posture, PostureKind};
-use crate::score::{Contour, Gesture, Score, Target, Tier};
+use crate::score::{Contour, Gesture, Score, TIERS, Target, Tier, tract_omega, tract_range};
+use crate::tract::{TRACT_VARIABLES, TractVariable, TractVariables};
 
 /// Number of command channels.
 pub const CHANNELS: usize = MUSCLES + ARTICULATORS + 3;
@@ -94,12 +111,68 @@ fn posture_channels(p: &Posture) -> [Option<f32>; CHANNELS] {
     c
 }
 
+/// The channel of model input `k` ([`forward::Input`] order).
+const fn input_channel(k: usize) -> usize {
+    match Input::at(k) {
+        Input::Lambda(m) => m,
+        Input::Articulator(a) => channel(a),
+    }
+}
+
+/// Level 2's weighting of each modelled tract variable's error: 1 mm, or 0.1 cm, counts as 1.
+const TRACT_UNIT: [f32; OUTPUTS] = [1.0, 1.0, 0.1, 1.0, 0.1, 1.0];
+
+/// Level 2's pull of the commands back toward level 1's, relative to a tract variable's
+/// error of one unit per input scale (the neutral attractor of Saltzman & Munhall 1989).
+const NEUTRAL_PULL: f32 = 0.01;
+
+/// Level 2 may move a shaping command this many of the model's input scales from level 1's.
+const MAX_OFFSET_SCALES: f32 = 20.0;
+
+/// Level 2's state: the tract variables' planned trajectories and the commands' offset from
+/// level 1's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Level2 {
+    /// Planned value of each tract variable (its unit).
+    z: TractVariables,
+    /// Its rate, unit/s.
+    zdot: TractVariables,
+    /// Natural frequency (rad/s) and damping ratio of each variable's last gesture.
+    omega: TractVariables,
+    zeta: TractVariables,
+    /// Bit per variable: being driven (by a gesture, or back to level 1's value after one).
+    driven: u8,
+    /// Offset of the shaping commands from level 1's, in [`forward::Input`] order.
+    offset: [f32; INPUTS],
+    /// Velic and glottal aperture commands while driven.
+    velic_cm2: Option<f32>,
+    glottal_cm2: Option<f32>,
+    /// Whether level 2 acts at all.
+    engaged: bool,
+}
+
+impl Level2 {
+    const IDLE: Level2 = Level2 {
+        z: [0.0; TRACT_VARIABLES],
+        zdot: [0.0; TRACT_VARIABLES],
+        omega: [0.0; TRACT_VARIABLES],
+        zeta: [1.0; TRACT_VARIABLES],
+        driven: 0,
+        offset: [0.0; INPUTS],
+        velic_cm2: None,
+        glottal_cm2: None,
+        engaged: false,
+    };
+}
+
 /// The controller. See the module doc.
 #[derive(Clone, Debug)]
 pub struct Controller {
     library: Library,
+    forward: forward::Model<'static>,
     rest: [f32; CHANNELS],
     channels: [Channel; CHANNELS],
+    level2: Level2,
     started: bool,
     carry_s: f32,
 }
@@ -119,6 +192,8 @@ impl Controller {
         r[OQ] = modal.open_quotient;
         let mut c = Controller {
             library,
+            forward: forward::LEARNED,
+            level2: Level2::IDLE,
             rest: r,
             channels: [Channel {
                 value: 0.0,
@@ -143,8 +218,16 @@ impl Controller {
                 governor: Governor::Rest,
             };
         }
+        self.level2 = Level2::IDLE;
         self.started = false;
         self.carry_s = 0.0;
+    }
+
+    /// This controller with `model` as level 2's forward model instead of the learned
+    /// [`forward::LEARNED`].
+    pub fn with_forward_model(mut self, model: forward::Model<'static>) -> Self {
+        self.forward = model;
+        self
     }
 
     /// Keeps every channel at its present value and lets the next frame's score (whose time
@@ -204,6 +287,8 @@ impl Controller {
                 }
                 None => [None; CHANNELS],
             },
+            // Level 2 drives these; level 1 leaves the channels to the tiers underneath.
+            Target::Tract(_) => [None; CHANNELS],
             Target::Value(v) => {
                 let mut c = [None; CHANNELS];
                 match tier {
@@ -341,7 +426,166 @@ impl Controller {
             };
         }
         self.started = true;
+        if score.has_tract_targets() || self.level2.engaged {
+            self.level2_frame(score, t_s, dt_s);
+        }
         self.commands(score, t_s)
+    }
+
+    /// The blended tract-variable targets at `t_s`: per variable the weighted target (its unit),
+    /// the natural frequency and damping of the heaviest gesture setting it, or `None`.
+    fn tract_targets<const G: usize, const B: usize>(
+        score: &Score<G, B>,
+        t_s: f32,
+    ) -> [Option<(f32, f32, f32)>; TRACT_VARIABLES] {
+        let mut sum = [0.0f32; TRACT_VARIABLES];
+        let mut weight = [0.0f32; TRACT_VARIABLES];
+        let mut heaviest = [(0.0f32, 0.0f32, 1.0f32); TRACT_VARIABLES];
+        for tier in TIERS {
+            let gs = score.gestures(tier);
+            let latest = gs.iter().rev().find(|g| g.start_s <= t_s);
+            // A vowel persists until the next one; other gestures are active until their end.
+            let active = latest.filter(|g| tier == Tier::Vowel || t_s < g.end_s);
+            if let Some(Gesture {
+                target: Target::Tract(tt),
+                transition_s,
+                ..
+            }) = active
+            {
+                for (v, x) in tt.iter() {
+                    let i = v.index();
+                    sum[i] += tt.weight * x;
+                    weight[i] += tt.weight;
+                    if tt.weight >= heaviest[i].0 {
+                        heaviest[i] = (tt.weight, tract_omega(*transition_s), tt.damping);
+                    }
+                }
+            }
+        }
+        core::array::from_fn(|i| {
+            (weight[i] > 0.0).then(|| (sum[i] / weight[i], heaviest[i].1, heaviest[i].2))
+        })
+    }
+
+    /// Level 2 (see `docs/hierarchy.md`): moves each driven tract variable's plan one frame
+    /// along its damped second-order system and takes one damped Gauss–Newton step of the
+    /// shaping commands' offset so that the forward model's prediction follows the plan. Kept
+    /// out of line, so that level 1's frame (all that posture scores run) is compiled as without
+    /// it.
+    #[inline(never)]
+    fn level2_frame<const G: usize, const B: usize>(
+        &mut self,
+        score: &Score<G, B>,
+        t_s: f32,
+        dt_s: f32,
+    ) {
+        let model = self.forward;
+        let l2 = &mut self.level2;
+        let level1: [f32; INPUTS] = core::array::from_fn(|k| self.channels[input_channel(k)].value);
+        let x: [f32; INPUTS] = core::array::from_fn(|k| level1[k] + l2.offset[k]);
+        let (y, jac) = model.eval(&x);
+        let targets = Self::tract_targets(score, t_s);
+        let level1_value = |v: TractVariable, channels: &[Channel; CHANNELS]| match v {
+            TractVariable::Velic => channels[VELUM].value.max(0.0),
+            TractVariable::Glottal => channels[ABDUCTION].value.max(0.0),
+            _ => {
+                // The model's value at level 1's commands, by its local linearisation.
+                let r = v.index();
+                let mut y1 = y[r];
+                for k in 0..INPUTS {
+                    y1 -= jac[r][k] * l2.offset[k];
+                }
+                y1
+            }
+        };
+        for v in TractVariable::ALL {
+            let i = v.index();
+            let bit = 1u8 << i;
+            let goal = match targets[i] {
+                Some((goal, omega, zeta)) => {
+                    if l2.driven & bit == 0 {
+                        // Taken from where the tract (as the model sees it) is.
+                        l2.z[i] = match v {
+                            TractVariable::Velic | TractVariable::Glottal => {
+                                level1_value(v, &self.channels)
+                            }
+                            _ => y[i],
+                        };
+                        l2.zdot[i] = 0.0;
+                        l2.driven |= bit;
+                    }
+                    l2.omega[i] = omega;
+                    l2.zeta[i] = zeta;
+                    goal
+                }
+                None if l2.driven & bit != 0 => level1_value(v, &self.channels),
+                None => continue,
+            };
+            // Backward Euler of z̈ = ω² (z* − z) − 2 ζ ω ż: stable for any step.
+            let (w, zeta) = (l2.omega[i], l2.zeta[i]);
+            let den = 1.0 + 2.0 * zeta * w * dt_s + w * w * dt_s * dt_s;
+            l2.zdot[i] = (l2.zdot[i] + dt_s * w * w * (goal - l2.z[i])) / den;
+            l2.z[i] += dt_s * l2.zdot[i];
+            let (lo, hi) = tract_range(v);
+            let tol = 1e-4 * (hi - lo);
+            if targets[i].is_none()
+                && libm::fabsf(l2.z[i] - goal) < tol
+                && libm::fabsf(l2.zdot[i]) * 0.01 < tol
+            {
+                l2.driven &= !bit; // handed back to level 1
+            }
+        }
+        let bit = |v: TractVariable| l2.driven & (1 << v.index()) != 0;
+        l2.velic_cm2 = bit(TractVariable::Velic).then(|| l2.z[TractVariable::Velic.index()]);
+        l2.glottal_cm2 = bit(TractVariable::Glottal).then(|| l2.z[TractVariable::Glottal.index()]);
+
+        // The offset w = offset + dx minimises |J w − (z − ŷ + J offset)|²/u² + ρ |S⁻¹ w|² over
+        // the driven variables: w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J offset), a system of
+        // one equation per driven variable.
+        let mut rows = [0usize; OUTPUTS];
+        let mut m = 0;
+        for r in 0..OUTPUTS {
+            if l2.driven & (1 << r) != 0 {
+                rows[m] = r;
+                m += 1;
+            }
+        }
+        if m > 0 || l2.offset.iter().any(|&o| o != 0.0) {
+            let s2: [f32; INPUTS] = core::array::from_fn(|k| model.scale[k] * model.scale[k]);
+            let mut a = [[0.0f32; OUTPUTS]; OUTPUTS];
+            let mut b = [0.0f32; OUTPUTS];
+            for i in 0..m {
+                let ri = rows[i];
+                let mut rhs = l2.z[ri] - y[ri];
+                for k in 0..INPUTS {
+                    rhs += jac[ri][k] * l2.offset[k];
+                }
+                b[i] = rhs;
+                for j in i..m {
+                    let rj = rows[j];
+                    let mut v = 0.0;
+                    for k in 0..INPUTS {
+                        v += jac[ri][k] * s2[k] * jac[rj][k];
+                    }
+                    a[i][j] = v;
+                    a[j][i] = v;
+                }
+                a[i][i] += NEUTRAL_PULL * TRACT_UNIT[ri] * TRACT_UNIT[ri];
+            }
+            let lam = solve(a, b, m);
+            for k in 0..INPUTS {
+                let mut w = 0.0;
+                for i in 0..m {
+                    w += jac[rows[i]][k] * lam[i];
+                }
+                let lim = MAX_OFFSET_SCALES * model.scale[k];
+                l2.offset[k] = (s2[k] * w).clamp(-lim, lim);
+            }
+        }
+        l2.engaged = l2.driven != 0;
+        if !l2.engaged {
+            l2.offset = [0.0; INPUTS];
+        }
     }
 
     fn commands<const G: usize, const B: usize>(
@@ -349,7 +593,20 @@ impl Controller {
         score: &Score<G, B>,
         t_s: f32,
     ) -> (MotorCommand, Phonation) {
-        let v = |k: usize| self.channels[k].value;
+        let l2 = &self.level2;
+        let mut value: [f32; CHANNELS] = core::array::from_fn(|k| self.channels[k].value);
+        if l2.engaged {
+            for k in 0..INPUTS {
+                value[input_channel(k)] += l2.offset[k];
+            }
+            if let Some(v) = l2.velic_cm2 {
+                value[VELUM] = v;
+            }
+            if let Some(g) = l2.glottal_cm2 {
+                value[ABDUCTION] = g;
+            }
+        }
+        let v = |k: usize| value[k];
         let mut art = Articulator::ALL.map(|a| v(channel(a)));
         art[Articulator::Velum.index()] = art[Articulator::Velum.index()].max(0.0);
         let cmd = MotorCommand::new(core::array::from_fn(v), art);
@@ -365,6 +622,31 @@ impl Controller {
         .clamped();
         (cmd, phon)
     }
+}
+
+/// Solves the first `n` equations of the symmetric positive definite `a x = b` by Gaussian
+/// elimination (no pivoting needed: the diagonal holds the neutral pull).
+fn solve(mut a: [[f32; OUTPUTS]; OUTPUTS], mut b: [f32; OUTPUTS], n: usize) -> [f32; OUTPUTS] {
+    let n = n.min(OUTPUTS);
+    for c in 0..n {
+        let p = a[c][c];
+        for r in c + 1..n {
+            let f = a[r][c] / p;
+            for k in c..n {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0f32; OUTPUTS];
+    for r in (0..n).rev() {
+        let mut s = b[r];
+        for k in r + 1..n {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = s / a[r][r];
+    }
+    x
 }
 
 #[cfg(test)]
@@ -630,5 +912,75 @@ mod tests {
             .map(|k| c.frame(&s, k as f32 * 0.001, 0.001).0)
             .collect();
         assert_eq!(a, b);
+    }
+
+    /// A forward model in which LA is the lip-aperture command and nothing else moves.
+    const LIPS: [forward::Local; 1] = [forward::Local {
+        name: "lips",
+        centre: [0.0; INPUTS],
+        tract: [0.0; OUTPUTS],
+        jacobian: {
+            let mut j = [[0.0; INPUTS]; OUTPUTS];
+            j[0][MUSCLES + 2] = 1.0;
+            j
+        },
+    }];
+    const LIPS_MODEL: forward::Model<'static> = forward::Model {
+        scale: [1.0; INPUTS],
+        width: 1.0,
+        locals: &LIPS,
+    };
+
+    #[test]
+    fn a_tract_target_is_a_critically_damped_plan_the_commands_follow() {
+        use crate::score::TractTarget;
+        let mut s: Score<8, 8> = Score::new();
+        s.push_gesture(
+            Tier::Lips,
+            Gesture {
+                start_s: 0.0,
+                end_s: 0.3,
+                target: Target::Tract(TractTarget::new().with(TractVariable::LipAperture, 20.0)),
+                transition_s: 0.1,
+            },
+        )
+        .unwrap();
+        assert!(s.has_tract_targets());
+        let mut c = Controller::new(LIB, &rest()).with_forward_model(LIPS_MODEL);
+        let dt = 0.001;
+        let w = tract_omega(0.1);
+        let mut worst = 0.0f32;
+        let mut last = 0.0;
+        for k in 1..=800 {
+            let t = k as f32 * dt;
+            let la = c.frame(&s, t, dt).0.lip_aperture_mm;
+            if t < 0.3 {
+                // From rest (10 mm) toward 20 mm: 10 + 10 (1 − (1 + ωt) e^(−ωt)), up to the
+                // backward-Euler integration's error at this step.
+                let want = 10.0 + 10.0 * (1.0 - (1.0 + w * t) * libm::expf(-w * t));
+                worst = worst.max((la - want).abs());
+                assert!(la >= last - 1e-5, "monotone at {t}: {la} after {last}");
+            }
+            last = la;
+        }
+        assert!(
+            worst < 0.3,
+            "largest departure from the analytic plan {worst} mm"
+        );
+        // After the gesture the aperture goes back to level 1's (rest, 10 mm) over the same
+        // dynamics, and level 2 lets go.
+        assert!((last - 10.0).abs() < 1e-3, "{last}");
+        assert!(!c.level2.engaged);
+    }
+
+    #[test]
+    fn a_score_without_tract_targets_never_engages_level_2() {
+        let s = vcv();
+        assert!(!s.has_tract_targets());
+        let mut c = Controller::new(LIB, &rest()).with_forward_model(LIPS_MODEL);
+        for k in 1..=700 {
+            c.frame(&s, k as f32 * 0.001, 0.001);
+            assert_eq!(c.level2, Level2::IDLE);
+        }
     }
 }

@@ -1,0 +1,475 @@
+//! The control hierarchy (docs/hierarchy.md): the tract variables of task dynamics measured from
+//! the plant's geometry, and the forward model learned from runs of the plant.
+
+#[path = "support/cli.rs"]
+mod cli;
+
+use tractus::core::forward::{INPUTS, LEARNED};
+use tractus::core::tract::TractVariable;
+use tractus::core::{LIBRARY, Tier};
+use tractus::synth::engine::{self, EngineSettings, Trace};
+use tractus::synth::fit::Rig;
+use tractus::synth::learn;
+use tractus::synth::phonemes;
+
+fn settings() -> EngineSettings {
+    EngineSettings {
+        sample_rate_hz: 16_000,
+        ..EngineSettings::default()
+    }
+}
+
+/// The trace of phoneme string `text` and the hold of its first gesture on `tier` (the second
+/// half of the gesture, when the constriction has formed, s), if it has one.
+fn trace_of(text: &str, tier: Tier) -> (Trace, Option<(f32, f32)>) {
+    let score = phonemes::score(text, &LIBRARY).unwrap();
+    let hold = score
+        .gestures(tier)
+        .first()
+        .map(|g| (0.5 * (g.start_s + g.end_s), g.end_s));
+    let trace = engine::render(&*score, &settings(), true, &mut |_| {})
+        .unwrap()
+        .trace
+        .unwrap();
+    (trace, hold)
+}
+
+/// The values of column `name` over the frames of `trace` in `t0..t1` s.
+fn during(trace: &Trace, name: &str, (t0, t1): (f32, f32)) -> Vec<f32> {
+    let t = trace.series("t_s").unwrap();
+    let v = trace
+        .series(name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    let out: Vec<f32> = t
+        .iter()
+        .zip(v)
+        .filter(|(t, _)| (t0..t1).contains(*t))
+        .map(|(_, v)| v)
+        .collect();
+    assert!(!out.is_empty(), "no frame in {t0}..{t1} s");
+    out
+}
+
+fn min(v: &[f32]) -> f32 {
+    v.iter().copied().fold(f32::INFINITY, f32::min)
+}
+
+fn max(v: &[f32]) -> f32 {
+    v.iter().copied().fold(f32::NEG_INFINITY, f32::max)
+}
+
+/// The last 100 ms of a sustained vowel's score (its steady state).
+fn steady(trace: &Trace) -> (f32, f32) {
+    let end = max(&trace.series("t_s").unwrap()) - engine::TAIL_S;
+    (end - 0.1, end)
+}
+
+#[test]
+fn every_tract_variable_is_in_the_trace_and_finite() {
+    let (tr, _) = trace_of("apa", Tier::Lips);
+    for name in [
+        "la_mm", "lp_mm", "ttcl_cm", "ttcd_mm", "tbcl_cm", "tbcd_mm", "vel_cm2", "glo_cm2",
+    ] {
+        let v = tr
+            .series(name)
+            .unwrap_or_else(|| panic!("no column {name}"));
+        assert!(v.iter().all(|x| x.is_finite()), "{name}: {v:?}");
+    }
+}
+
+#[test]
+fn p_closes_the_lips_and_leaves_the_tongue_open() {
+    let (tr, hold) = trace_of("apa", Tier::Lips);
+    let hold = hold.expect("[apa] has a lip gesture");
+    let la = during(&tr, "la_mm", hold);
+    assert!(max(&la) < 0.5, "lip aperture during [p]'s hold: {la:?}");
+    assert!(min(&during(&tr, "ttcd_mm", hold)) > 5.0);
+    assert!(min(&during(&tr, "tbcd_mm", hold)) > 3.0);
+    // A voiceless stop: the glottis opens during the hold.
+    assert!(max(&during(&tr, "glo_cm2", hold)) > 0.1);
+    // In the vowel after it the lips are wide open again.
+    let end = max(&tr.series("t_s").unwrap());
+    assert!(min(&during(&tr, "la_mm", (end - 0.1, end))) > 15.0);
+}
+
+#[test]
+fn t_closes_the_tongue_tip_at_the_alveolar_ridge() {
+    let (tr, hold) = trace_of("ata", Tier::TongueTip);
+    let hold = hold.expect("[ata] has a tongue-tip gesture");
+    let ttcd = during(&tr, "ttcd_mm", hold);
+    assert!(ttcd.contains(&0.0), "[t] never closes: {ttcd:?}");
+    let ttcl = during(&tr, "ttcl_cm", hold);
+    assert!(
+        max(&ttcl) < 1.5,
+        "[t] closes {ttcl:?} cm behind the incisors"
+    );
+    assert!(min(&during(&tr, "la_mm", hold)) > 15.0);
+}
+
+#[test]
+fn k_closes_the_tongue_body_behind_where_t_closes_the_tip() {
+    let (k, k_hold) = trace_of("aka", Tier::TongueBody);
+    let k_hold = k_hold.expect("[aka] has a tongue-body gesture");
+    let tbcd = during(&k, "tbcd_mm", k_hold);
+    assert!(tbcd.contains(&0.0), "[k] never closes: {tbcd:?}");
+    let (t, t_hold) = trace_of("ata", Tier::TongueTip);
+    let t_loc = max(&during(&t, "ttcl_cm", t_hold.unwrap()));
+    let k_loc = min(&during(&k, "tbcl_cm", k_hold));
+    // The velar closure is centred more than 3 cm behind the alveolar one.
+    assert!(k_loc > t_loc + 3.0, "[k] at {k_loc} cm, [t] at {t_loc} cm");
+}
+
+#[test]
+fn i_is_palatal_a_pharyngeal_u_rounded() {
+    let (i, _) = trace_of("i", Tier::Vowel);
+    let (a, _) = trace_of("a", Tier::Vowel);
+    let (u, _) = trace_of("u", Tier::Vowel);
+    let (si, sa, su) = (steady(&i), steady(&a), steady(&u));
+    // [i]: a narrow (1–3.5 mm) but open tongue-body constriction under the palate, 4–6 cm
+    // behind the incisors; [a]: a pharyngeal one more than 9 cm back.
+    let i_cd = during(&i, "tbcd_mm", si);
+    assert!(min(&i_cd) > 1.0 && max(&i_cd) < 3.5, "[i] TBCD {i_cd:?}");
+    let i_cl = during(&i, "tbcl_cm", si);
+    assert!(min(&i_cl) > 4.0 && max(&i_cl) < 6.0, "[i] TBCL {i_cl:?}");
+    let a_cl = during(&a, "tbcl_cm", sa);
+    assert!(min(&a_cl) > 9.0, "[a] TBCL {a_cl:?}");
+    assert!(min(&during(&a, "tbcd_mm", sa)) > max(&i_cd));
+    // [u]: lips protruded and narrowed; [a] and [i]: spread and open.
+    assert!(min(&during(&u, "lp_mm", su)) > 8.0);
+    assert!(max(&during(&u, "la_mm", su)) < 6.0);
+    assert!(min(&during(&a, "la_mm", sa)) > 15.0);
+    assert!(max(&during(&a, "lp_mm", sa)) < 0.0);
+    // Oral vowels with modal voice: velic and glottal apertures closed.
+    for (tr, s) in [(&i, si), (&a, sa), (&u, su)] {
+        assert_eq!(max(&during(tr, "vel_cm2", s)), 0.0);
+        assert_eq!(max(&during(tr, "glo_cm2", s)), 0.0);
+    }
+}
+
+#[test]
+fn n_opens_the_velum_during_its_tip_closure() {
+    let (tr, hold) = trace_of("ana", Tier::TongueTip);
+    let hold = hold.expect("[ana] has a tongue-tip gesture");
+    assert!(during(&tr, "ttcd_mm", hold).contains(&0.0));
+    assert!(min(&during(&tr, "vel_cm2", hold)) > 0.5);
+    assert_eq!(max(&during(&tr, "glo_cm2", hold)), 0.0);
+}
+
+#[test]
+fn learn_check_reproduces_the_compiled_in_forward_model() {
+    let out = cli::tractus(&["learn", "--check"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("compiled-in table is what learning gives"),
+        "{stdout}"
+    );
+    // The held-out report names every modelled tract variable.
+    for v in &TractVariable::ALL[..6] {
+        assert!(stdout.contains(v.name()), "{stdout}");
+    }
+}
+
+#[test]
+fn learn_refuses_an_unwritable_table_before_running() {
+    cli::assert_refused(
+        &["learn", "--out", "/nonexistent-dir/x/table.rs"],
+        &["/nonexistent-dir/x/table.rs"],
+    );
+    cli::assert_refused(&["learn", "--check", "--out", "x.rs"], &["--out"]);
+}
+
+/// The learned model against fresh runs of the plant: perturbations of each vowel that learning
+/// never ran (another seed, half the learning's range), predicted better than by ignoring them.
+#[test]
+fn the_learned_model_predicts_runs_it_was_not_fitted_to() {
+    let rig = Rig::new().unwrap();
+    let centres = learn::centres(&rig).unwrap();
+    let mut state = 0x5eed_u64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+    };
+    let (mut err, mut dev) = ([0.0f64; 6], [0.0f64; 6]);
+    let mut n = 0;
+    for c in centres.iter().filter(|c| {
+        LIBRARY
+            .articulatory
+            .iter()
+            .any(|p| p.name == c.name && p.kind == tractus::core::PostureKind::Vowel)
+    }) {
+        let x0 = learn::from_command(&c.command);
+        let (y0, _) = LEARNED.eval(&x0);
+        for _ in 0..4 {
+            let x: [f32; INPUTS] =
+                std::array::from_fn(|k| x0[k] + 0.5 * learn::SCALE[k] * uniform());
+            let plant = rig.settle(&learn::to_command(&c.command, &x));
+            let y = tractus::core::tract::measure(&plant, 0.0);
+            let (p, _) = LEARNED.eval(&x);
+            for o in 0..6 {
+                err[o] += f64::from(p[o] - y[o]).powi(2);
+                dev[o] += f64::from(y0[o] - y[o]).powi(2);
+            }
+            n += 1;
+        }
+    }
+    assert_eq!(n, 48, "twelve vowels, four runs each");
+    for o in 0..6 {
+        let (e, d) = ((err[o] / n as f64).sqrt(), (dev[o] / n as f64).sqrt());
+        println!(
+            "{}: model RMS {e:.3}, unmodelled {d:.3}",
+            TractVariable::ALL[o].name()
+        );
+    }
+    // Measured: LA 0.03 of 0.61 mm, LP 0.14 of 0.53 mm, TTCL 0.15 of 0.21 cm, TTCD 0.86 of
+    // 1.40 mm, TBCL 0.73 of 1.12 cm, TBCD 0.47 of 0.63 mm. Every variable is predicted better
+    // than by ignoring the perturbation; the lips' nearly exactly, the constriction degrees and
+    // TBCL by a third or more.
+    let limit = [0.3, 0.3, 0.9, 0.7, 0.7, 0.85];
+    for o in 0..6 {
+        let (e, d) = ((err[o] / n as f64).sqrt(), (dev[o] / n as f64).sqrt());
+        assert!(
+            e < limit[o] * d,
+            "{}: model RMS {e} vs unmodelled {d}",
+            TractVariable::ALL[o].name()
+        );
+    }
+}
+
+#[test]
+fn the_learned_gradients_have_the_plants_signs() {
+    let rig = Rig::new().unwrap();
+    let centres = learn::centres(&rig).unwrap();
+    let at = |name: &str| {
+        let c = centres.iter().find(|c| c.name == name).unwrap();
+        LEARNED.eval(&learn::from_command(&c.command)).1
+    };
+    let la = TractVariable::LipAperture.index();
+    let lp = TractVariable::LipProtrusion.index();
+    let tbcd = TractVariable::BodyDegree.index();
+    let (jaw, lip_aperture, lip_protrusion) = (7, 7 + 2, 7 + 3);
+    for v in ["i", "a", "u"] {
+        let j = at(v);
+        // The lips' own commands move their tract variables one for one (learned, not given).
+        assert!((j[la][lip_aperture] - 1.0).abs() < 0.1, "{v}: {:?}", j[la]);
+    }
+    // Protrusion too, except in [a], whose lips are spread to the −5 mm limit (the runs that
+    // spread them further stay there: about half the slope).
+    for v in ["i", "u"] {
+        assert!((at(v)[lp][lip_protrusion] - 1.0).abs() < 0.1);
+    }
+    assert!(at("a")[lp][lip_protrusion] < 0.8);
+    // Opening the jaw widens the palatal gap of [i] and the velar one of [u], and narrows the
+    // pharyngeal one of [a] (the jaw pushes the tongue back).
+    assert!(at("i")[tbcd][jaw] > 0.05, "{:?}", at("i")[tbcd]);
+    assert!(at("u")[tbcd][jaw] > 0.05, "{:?}", at("u")[tbcd]);
+    assert!(at("a")[tbcd][jaw] < -0.3, "{:?}", at("a")[tbcd]);
+}
+
+// ---- Level 2 in scores: tract-variable targets ----
+
+use std::path::Path;
+use tractus::synth::score_file;
+
+/// The trace of the JSON score `json`.
+fn trace_of_json(json: &str) -> Trace {
+    let score = score_file::parse_json(json, Path::new("test.json"), &LIBRARY).unwrap();
+    engine::render(&*score, &settings(), true, &mut |_| {})
+        .unwrap()
+        .trace
+        .unwrap()
+}
+
+fn value_at(trace: &Trace, name: &str, t: f32) -> f32 {
+    let ts = trace.series("t_s").unwrap();
+    let i = ts.iter().position(|&x| x >= t).unwrap();
+    trace.series(name).unwrap()[i]
+}
+
+#[test]
+fn a_tract_target_from_rest_reaches_the_lips_and_the_tongue_body() {
+    // The tract variables the [i] posture gives (docs/hierarchy.md), asked for directly.
+    let tr = trace_of_json(
+        r#"{"tiers": {"vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+            "target": {"la_mm": 25.0, "lp_mm": -1.6, "ttcl_cm": 2.1, "ttcd_mm": 3.5,
+                       "tbcl_cm": 5.1, "tbcd_mm": 2.0}}]}}"#,
+    );
+    let at = |name| value_at(&tr, name, 0.4);
+    // From rest (LA 8 mm, TBCD 10.8 mm): measured LA 25.0, LP −1.59, TTCL 2.10, TBCD 2.13.
+    assert!((at("la_mm") - 25.0).abs() < 0.5, "LA {}", at("la_mm"));
+    assert!((at("lp_mm") + 1.6).abs() < 0.3, "LP {}", at("lp_mm"));
+    assert!((at("ttcl_cm") - 2.1).abs() < 0.3, "TTCL {}", at("ttcl_cm"));
+    assert!((at("tbcd_mm") - 2.0).abs() < 0.4, "TBCD {}", at("tbcd_mm"));
+    assert!(value_at(&tr, "tbcd_mm", 0.0) > 10.0);
+}
+
+#[test]
+fn a_tract_gesture_is_critically_damped_and_its_transition_sets_its_pace() {
+    let la_run = |transition: f32| {
+        trace_of_json(&format!(
+            r#"{{"tiers": {{"vowel": [{{"start_s": 0.0, "end_s": 0.6,
+                "transition_s": {transition}, "target": {{"la_mm": 20.0}}}}]}}}}"#
+        ))
+    };
+    let time_to = |tr: &Trace, level: f32| {
+        let t = tr.series("t_s").unwrap();
+        let la = tr.series("la_mm").unwrap();
+        t[la.iter().position(|&x| x >= level).unwrap()]
+    };
+    let (fast, slow) = (la_run(0.05), la_run(0.2));
+    // From 8.1 mm at rest to 20: 90 % of the way at 18.8 mm.
+    let (tf, ts) = (time_to(&fast, 18.8), time_to(&slow, 18.8));
+    assert!(
+        tf < 0.09 && ts > 0.15 && ts < 0.3,
+        "90 % at {tf} s and {ts} s"
+    );
+    // No overshoot: LA rises monotonically to where it settles, within 0.5 mm of the target
+    // (the forward model's error: 20.41 mm measured).
+    for tr in [&fast, &slow] {
+        let la = tr.series("la_mm").unwrap();
+        assert!(la.windows(2).all(|w| w[1] >= w[0] - 1e-3), "{la:?}");
+        assert!((la[la.len() - 1] - 20.0).abs() < 0.5);
+    }
+}
+
+#[test]
+fn overlapping_tract_gestures_blend_by_their_weights_and_hand_back() {
+    let run = |weight: f32| {
+        trace_of_json(&format!(
+            r#"{{"tiers": {{
+                "vowel": [{{"start_s": 0.0, "end_s": 0.9, "transition_s": 0.05,
+                           "target": {{"la_mm": 20.0}}}}],
+                "lips": [{{"start_s": 0.2, "end_s": 0.5, "transition_s": 0.05,
+                          "target": {{"la_mm": 10.0, "weight": {weight}}}}}]}}}}"#
+        ))
+    };
+    let (equal, heavy) = (run(1.0), run(3.0));
+    // Blended: (20 + 10) / 2 = 15 and (20 + 3·10) / 4 = 12.5.
+    let e = value_at(&equal, "la_mm", 0.45);
+    let h = value_at(&heavy, "la_mm", 0.45);
+    assert!((e - 15.0).abs() < 0.5, "equal weights: {e}");
+    assert!((h - 12.5).abs() < 0.5, "weight 3: {h}");
+    // After the lip gesture ends the vowel's target takes LA back.
+    assert!((value_at(&equal, "la_mm", 0.85) - 20.0).abs() < 0.5);
+}
+
+#[test]
+fn velic_and_glottal_tract_targets_set_their_apertures() {
+    let tr = trace_of_json(
+        r#"{"tiers": {
+            "vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.05, "target": "a"}],
+            "velum": [{"start_s": 0.1, "end_s": 0.4, "transition_s": 0.05,
+                       "target": {"vel_cm2": 1.0}}],
+            "glottis": [{"start_s": 0.2, "end_s": 0.4, "transition_s": 0.05,
+                         "target": {"glo_cm2": 0.2}}]}}"#,
+    );
+    assert!((value_at(&tr, "vel_cm2", 0.35) - 1.0).abs() < 0.05);
+    assert!((value_at(&tr, "glo_cm2", 0.35) - 0.2).abs() < 0.01);
+    assert!(value_at(&tr, "vel_cm2", 0.05) < 0.01);
+}
+
+#[test]
+fn tract_targets_read_back_from_json_and_toml_as_written() {
+    let json = r#"{"tiers": {
+        "vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+                   "target": {"tbcd_mm": 2.5, "tbcl_cm": 5.0}}],
+        "lips": [{"start_s": 0.1, "end_s": 0.3, "transition_s": 0.05,
+                  "target": {"la_mm": 0.0, "weight": 2.0, "damping": 1.5}}]}}"#;
+    let score = score_file::parse_json(json, Path::new("a.json"), &LIBRARY).unwrap();
+    let as_json = score_file::to_json(&*score, &LIBRARY).unwrap();
+    let as_toml = score_file::to_toml(&*score, &LIBRARY).unwrap();
+    assert!(
+        as_json.contains(r#"{"tbcl_cm": 5.0, "tbcd_mm": 2.5}"#),
+        "{as_json}"
+    );
+    assert!(
+        as_toml.contains("{ la_mm = 0.0, weight = 2.0, damping = 1.5 }"),
+        "{as_toml}"
+    );
+    let back_json = score_file::parse_json(&as_json, Path::new("b.json"), &LIBRARY).unwrap();
+    let back_toml = score_file::parse_toml(&as_toml, Path::new("b.toml"), &LIBRARY).unwrap();
+    assert_eq!(*back_json, *score);
+    assert_eq!(*back_toml, *score);
+}
+
+#[test]
+fn bad_tract_targets_are_refused_where_they_are() {
+    let refused = |target: &str| {
+        let text = format!(
+            "{{\"tiers\": {{\n\"lips\": [\n{{\"start_s\": 0.0, \"end_s\": 0.5, \
+             \"transition_s\": 0.1,\n \"target\": {target}}}]}}}}"
+        );
+        score_file::parse_json(&text, Path::new("bad.json"), &LIBRARY)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused(r#"{"la_m": 3.0}"#);
+    assert!(
+        e.contains("bad.json:4:") && e.contains("`la_m`") && e.contains("did you mean `la_mm`"),
+        "{e}"
+    );
+    let e = refused(r#"{"tbcd_mm": 3.0}"#);
+    assert!(
+        e.contains("tier `lips`, gesture 1")
+            && e.contains("`tbcd_mm` is not one the `lips` tier sets"),
+        "{e}"
+    );
+    let e = refused(r#"{"la_mm": 300.0}"#);
+    assert!(
+        e.contains("`la_mm` = 300 in the target is outside -10..40"),
+        "{e}"
+    );
+    let e = refused(r#"{"la_mm": 3.0, "weight": 0}"#);
+    assert!(e.contains("`weight` = 0"), "{e}");
+    let e = refused("{}");
+    assert!(e.contains("sets no tract variable"), "{e}");
+    let e = refused(r#"{"la_mm": 1, "la_mm": 2}"#);
+    assert!(e.contains("appears twice"), "{e}");
+}
+
+#[test]
+fn tractus_score_shows_a_tract_target_and_refuses_a_bad_one_where_it_is() {
+    let dir = cli::scratch_dir("hier-score");
+    let good = cli::write(
+        &dir,
+        "good.json",
+        r#"{"tiers": {"tongue_body": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+            "target": {"tbcd_mm": 2.0, "tbcl_cm": 5.0, "weight": 2.0}}]}}"#,
+    );
+    let out = cli::tractus(&[
+        "score",
+        "--file",
+        good.to_str().unwrap(),
+        "--format",
+        "toml",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("target = { tbcl_cm = 5.0, tbcd_mm = 2.0, weight = 2.0 }"),
+        "{text}"
+    );
+    let bad = cli::write(
+        &dir,
+        "bad.toml",
+        "[tiers]\nlips = [\n  { start_s = 0.0, end_s = 0.5, transition_s = 0.1, target = { tbcd_mm = 2.0 } },\n]\n",
+    );
+    cli::assert_refused(
+        &["score", "--file", bad.to_str().unwrap()],
+        &[
+            "bad.toml:3:",
+            "tier `lips`, gesture 1",
+            "`tbcd_mm` is not one the `lips` tier sets",
+        ],
+    );
+}
