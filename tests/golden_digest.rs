@@ -28,7 +28,7 @@ fn fnv1a(samples: &[f32]) -> u64 {
 const GOLDEN: [(&str, usize, u64); 3] = [
     ("aka", 10_219, 0x63de_269d_998d_3677),
     ("ani", 8_012, 0x1e80_cf69_e42c_c662),
-    ("aʃa", 10_344, 0x777f_9326_7323_f646),
+    ("aʃa", 10_344, 0xcc33_dca8_5d1f_43c5),
 ];
 
 #[test]

@@ -148,11 +148,15 @@ impl Posture {
 ///   no vibration.
 /// - `h`: wider, about 0.4 cm², no vibration: aspiration noise in an open tract.
 /// - `breathy`: partly abducted (0.08 cm²) while vibrating, a longer open phase.
-pub const GLOTTAL: [Posture; 4] = [
+/// - `glottal_stop`: the folds pressed together, no opening and no vibration, so no flow: the
+///   glottal stop \[ʔ\], a closure made by the vocal folds alone (Ladefoged & Maddieson 1996,
+///   *The Sounds of the World's Languages*, ch. 3; Stevens 1998, §8.1).
+pub const GLOTTAL: [Posture; 5] = [
     glottal("modal", 0.0, 1.0, 0.6),
     glottal("voiceless", 0.25, 0.0, 0.6),
     glottal("h", 0.4, 0.0, 0.6),
     glottal("breathy", 0.08, 0.8, 0.75),
+    glottal("glottal_stop", 0.0, 0.0, 0.6),
 ];
 
 const fn glottal(name: &'static str, abduction_cm2: f32, voicing: f32, oq: f32) -> Posture {
@@ -201,19 +205,24 @@ impl Library {
 }
 
 /// The vowel postures, in the library's order.
-pub const VOWELS: [&str; 12] = ["i", "e", "ɛ", "æ", "a", "ɑ", "ɔ", "o", "u", "ʊ", "ʌ", "ə"];
+pub const VOWELS: [&str; 14] = [
+    "i", "e", "ɛ", "æ", "a", "ɑ", "ɔ", "o", "u", "ʊ", "ʌ", "ə", "ɪ", "ɝ",
+];
 
 /// The consonant postures (the constrictions of the `tongue_body`, `tongue_tip` and `lips`
-/// tiers), in the library's order.
-pub const CONSONANTS: [&str; 8] = ["k_front", "k_back", "t", "s", "sh", "l", "p", "f"];
+/// tiers), in the library's order: `r` is \[ɹ\], `w` and `j` the glides, `th` the dental of
+/// \[θ\] and \[ð\].
+pub const CONSONANTS: [&str; 12] = [
+    "k_front", "k_back", "t", "s", "sh", "l", "p", "f", "r", "w", "j", "th",
+];
 
 /// The glottal postures the phoneme front end uses (of [`GLOTTAL`]).
-pub const GLOTTAL_NAMES: [&str; 3] = ["modal", "voiceless", "h"];
+pub const GLOTTAL_NAMES: [&str; 4] = ["modal", "voiceless", "h", "glottal_stop"];
 
 /// Every posture name the phoneme front end refers to, the one list of them: [`VOWELS`], then
 /// [`CONSONANTS`], then [`GLOTTAL_NAMES`]. The library has all of them, the articulatory ones
 /// in this order (the fitted table is written in it).
-pub const POSTURE_NAMES: [&str; 23] = concat_names(&[&VOWELS, &CONSONANTS, &GLOTTAL_NAMES]);
+pub const POSTURE_NAMES: [&str; 30] = concat_names(&[&VOWELS, &CONSONANTS, &GLOTTAL_NAMES]);
 
 const fn concat_names<const N: usize>(parts: &[&[&'static str]]) -> [&'static str; N] {
     let mut out = [""; N];
@@ -234,8 +243,9 @@ const fn concat_names<const N: usize>(parts: &[&[&'static str]]) -> [&'static st
 /// Consonants that share their oral posture with another: voicing is the glottis tier's
 /// (`modal` against `voiceless`) and nasality the velum tier's, so \[b\] and \[m\] are the lips
 /// of \[p\], \[d\] and \[n\] the tip of \[t\], \[g\] and \[ŋ\] the dorsum of \[k\], \[z\] the
-/// channel of \[s\], \[v\] the lips of \[f\]. A score may name a posture by either.
-pub const SHARED_ORAL: [(&str, &str); 9] = [
+/// channel of \[s\], \[v\] the lips of \[f\], \[ð\] (`dh`) the tip of \[θ\], \[ʒ\] (`zh`) the
+/// channel of \[ʃ\]. A score may name a posture by either.
+pub const SHARED_ORAL: [(&str, &str); 11] = [
     ("b", "p"),
     ("m", "p"),
     ("d", "t"),
@@ -245,6 +255,8 @@ pub const SHARED_ORAL: [(&str, &str); 9] = [
     ("ŋ", "k_back"),
     ("z", "s"),
     ("v", "f"),
+    ("dh", "th"),
+    ("zh", "sh"),
 ];
 
 impl PostureNames for Library {

@@ -52,8 +52,21 @@
 //!   release: Löfqvist & Yoshioka 1980, "Laryngeal activity in Swedish obstruent clusters",
 //!   JASA 68:792–801); for \[h\] from its approach onset to the end of its release
 //!   transition. Voiced obstruents (b d g z v) stay `modal`.
-//! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ over the same span, with
+//! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ n̩ over the same span, with
 //!   [`Timing::velum_transition_s`].
+//! - A diphthong (\[aɪ aʊ ɔɪ eɪ oʊ\]) is one vowel: its first posture on the `vowel` tier as
+//!   any vowel, then its second from a quarter of its hold on, reached over 40 % of the hold.
+//! - A glide (\[ɹ w j\], [`Constriction::Glide`]) shares the transitions on either side with
+//!   the vowels, as two vowels do, and keeps what is left of its duration as its hold (the
+//!   shortest hold, 20 ms, between vowels): the tract moves through its constriction rather than
+//!   holding it, and hands it back over the same 50 ms.
+//! - The flap \[ɾ\] is the tip's `t` with no closing lead and Klatt's short duration: a tap of
+//!   about 25 ms. The affricates \[tʃ dʒ\] are one tongue-tip closure (`t`), released after
+//!   [`AFFRICATE_CLOSURE_SHARE`] of the hold into `sh` over [`AFFRICATE_RELEASE_S`]; the
+//!   glottis opens for \[tʃ\] as for a voiceless fricative. The glottal stop \[ʔ\] has no oral
+//!   gesture: its `glottal_stop` glottis gesture closes the folds over its approach and holds
+//!   them shut to its hold's end. \[θ ð\] are the tip's `th`, \[ʒ\] is `sh` voiced, and the
+//!   syllabic \[n̩ l̩\] are \[n\] and \[l\] as their syllable's nucleus ([`durations`]).
 //! - Lung pressure rises from 0 to [`LUNG_PRESSURE_PA`] over the rest, holds, and falls to 0
 //!   over the last [`Timing::final_fall_s`]. f0 starts at [`F0_START_HZ`], rises to
 //!   [`F0_PEAK_HZ`] at the middle of the first vowel's hold and declines to [`F0_END_HZ`] at
@@ -79,8 +92,17 @@ use tractus_core::score::{
 /// How a phoneme is made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
-    /// A vowel: the posture named by its symbol, on the `vowel` tier.
+    /// A vowel: the posture named by its symbol (\[ɚ\]: `ɝ`'s, said unstressed), on the
+    /// `vowel` tier.
     Vowel,
+    /// A diphthong: one vowel segment whose `vowel` tier target moves from the posture `from`
+    /// to the posture `to` within its hold (\[aɪ\]: `a` then `ɪ`).
+    Diphthong {
+        /// The first posture.
+        from: &'static str,
+        /// The second posture.
+        to: &'static str,
+    },
     /// A consonant.
     Consonant {
         /// Its oral constriction.
@@ -89,9 +111,13 @@ pub enum Kind {
         glottis: &'static str,
         /// Whether the velum opens for it.
         nasal: bool,
-        /// Whether it closes the oral tract (p b m t d n k g ŋ): a voiceless stop opens the
-        /// glottis from its hold, a fricative from its approach (module doc).
+        /// Whether it closes the tract (p b m t d n k g ŋ, the affricates, the flap, \[ʔ\]
+        /// at the glottis): a voiceless stop opens the glottis from its hold, a fricative from
+        /// its approach (module doc).
         stop: bool,
+        /// Whether it carries its syllable (\[n̩ l̩\]): a syllable's nucleus in Klatt's
+        /// durations ([`durations`]), a consonant on the tiers.
+        syllabic: bool,
     },
 }
 
@@ -104,9 +130,34 @@ pub enum Constriction {
     Velar,
     /// A fixed posture on a tier.
     Posture(Tier, &'static str),
-    /// No oral gesture (\[h\]: the glottis alone).
+    /// A glide (\[w j ɹ\]): a fast transition through a constriction, which the tier reaches
+    /// and leaves at once: the transitions on either side are shared with the vowels as between
+    /// two vowels, and what is left of its duration is its hold, at least the shortest hold.
+    Glide(Tier, &'static str),
+    /// A flap (\[ɾ\]): a brief closure of the tongue tip with the posture named, no closing
+    /// lead, held the shortest hold (about 25 ms of closure with the transitions).
+    Flap(&'static str),
+    /// An affricate (\[tʃ dʒ\]): one tongue-tip closure with the posture `closure`, released
+    /// into the fricative `release` on the same tier; the hold is the closure and then the
+    /// frication ([`AFFRICATE_CLOSURE_SHARE`] of it closed).
+    Affricate {
+        /// The closure's posture.
+        closure: &'static str,
+        /// The fricative's posture.
+        release: &'static str,
+    },
+    /// No oral gesture (\[h\], \[ʔ\]: the glottis alone).
     None,
 }
+
+/// The share of an affricate's hold that is its closure; the rest is its frication.
+pub const AFFRICATE_CLOSURE_SHARE: f64 = 0.2;
+
+/// Transition from an affricate's closure into its fricative, s at tempo 1: a quick release
+/// (the frication's rise; Howell & Rosen 1983, "Production and perception of rise time in the
+/// voiceless affricate/fricative distinction", JASA 73:976–984: affricates rise in about
+/// 30 ms).
+pub const AFFRICATE_RELEASE_S: f64 = 0.03;
 
 /// A phoneme of the front end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,9 +174,42 @@ pub struct Phoneme {
 }
 
 impl Phoneme {
-    /// Whether it is a vowel.
+    /// Whether it is a vowel (a diphthong included): a syllable's nucleus on the `vowel` tier.
     pub fn is_vowel(&self) -> bool {
-        self.kind == Kind::Vowel
+        matches!(self.kind, Kind::Vowel | Kind::Diphthong { .. })
+    }
+
+    /// Whether it is a syllable's nucleus: a vowel, or a syllabic consonant.
+    pub fn is_nucleus(&self) -> bool {
+        self.is_vowel() || matches!(self.kind, Kind::Consonant { syllabic: true, .. })
+    }
+
+    /// Whether it is a glide ([`Constriction::Glide`]).
+    pub fn is_glide(&self) -> bool {
+        matches!(
+            self.kind,
+            Kind::Consonant {
+                constriction: Constriction::Glide(..),
+                ..
+            }
+        )
+    }
+
+    /// The vowel postures it aims at on the `vowel` tier, first and last (the same for a
+    /// monophthong; \[ɚ\] is `ɝ`'s); `None` for a consonant.
+    pub fn vowel_postures(&self) -> Option<(&'static str, &'static str)> {
+        match self.kind {
+            Kind::Vowel => {
+                let v = if self.symbol == "ɚ" {
+                    "ɝ"
+                } else {
+                    self.symbol
+                };
+                Some((v, v))
+            }
+            Kind::Diphthong { from, to } => Some((from, to)),
+            Kind::Consonant { .. } => None,
+        }
     }
 }
 
@@ -136,6 +220,38 @@ const fn vowel(symbol: &'static str) -> Phoneme {
         length: 0,
         stress_mark: false,
     }
+}
+
+const fn diphthong(symbol: &'static str, from: &'static str, to: &'static str) -> Phoneme {
+    Phoneme {
+        symbol,
+        kind: Kind::Diphthong { from, to },
+        length: 0,
+        stress_mark: false,
+    }
+}
+
+/// A syllabic consonant: `of`'s making, carrying its syllable.
+const fn syllabic(symbol: &'static str, of: Phoneme) -> Phoneme {
+    let mut p = of;
+    p.symbol = symbol;
+    if let Kind::Consonant {
+        constriction,
+        glottis,
+        nasal,
+        stop,
+        ..
+    } = of.kind
+    {
+        p.kind = Kind::Consonant {
+            constriction,
+            glottis,
+            nasal,
+            stop,
+            syllabic: true,
+        };
+    }
+    p
 }
 
 /// A consonant that narrows the oral tract (or, \[h\], leaves it open).
@@ -172,17 +288,22 @@ const fn made(
             glottis,
             nasal,
             stop,
+            syllabic: false,
         },
         length: 0,
         stress_mark: false,
     }
 }
 
-use Constriction::{Posture, Velar};
+use Constriction::{Affricate, Flap, Glide, Posture, Velar};
 use Tier::{Lips, TongueBody, TongueTip};
 
-/// Every phoneme the front end knows: the vowels, then the consonants.
-pub const INVENTORY: [Phoneme; 28] = [
+const N_SYLLABIC: Phoneme = stop("n", Posture(TongueTip, "t"), "modal", true);
+const L_SYLLABIC: Phoneme = consonant("l", Posture(TongueTip, "l"), "modal", false);
+
+/// Every phoneme the front end knows (General American English): the vowels and diphthongs,
+/// then the consonants.
+pub const INVENTORY: [Phoneme; 48] = [
     vowel("i"),
     vowel("e"),
     vowel("ɛ"),
@@ -195,6 +316,14 @@ pub const INVENTORY: [Phoneme; 28] = [
     vowel("ʊ"),
     vowel("ʌ"),
     vowel("ə"),
+    vowel("ɪ"),
+    vowel("ɝ"),
+    vowel("ɚ"),
+    diphthong("aɪ", "a", "ɪ"),
+    diphthong("aʊ", "a", "ʊ"),
+    diphthong("ɔɪ", "ɔ", "ɪ"),
+    diphthong("eɪ", "e", "ɪ"),
+    diphthong("oʊ", "o", "ʊ"),
     stop("p", Posture(Lips, "p"), "voiceless", false),
     stop("b", Posture(Lips, "p"), "modal", false),
     stop("m", Posture(Lips, "p"), "modal", true),
@@ -211,10 +340,38 @@ pub const INVENTORY: [Phoneme; 28] = [
     stop("g", Velar, "modal", false),
     stop("ŋ", Posture(TongueBody, "k_back"), "modal", true),
     consonant("h", Constriction::None, "h", false),
+    consonant("θ", Posture(TongueTip, "th"), "voiceless", false),
+    consonant("ð", Posture(TongueTip, "th"), "modal", false),
+    consonant("ʒ", Posture(TongueTip, "sh"), "modal", false),
+    stop(
+        "tʃ",
+        Affricate {
+            closure: "t",
+            release: "sh",
+        },
+        "voiceless",
+        false,
+    ),
+    stop(
+        "dʒ",
+        Affricate {
+            closure: "t",
+            release: "sh",
+        },
+        "modal",
+        false,
+    ),
+    consonant("ɹ", Glide(TongueTip, "r"), "modal", false),
+    consonant("w", Glide(TongueBody, "w"), "modal", false),
+    consonant("j", Glide(TongueBody, "j"), "modal", false),
+    stop("ɾ", Flap("t"), "modal", false),
+    stop("ʔ", Constriction::None, "glottal_stop", false),
+    syllabic("n\u{329}", N_SYLLABIC),
+    syllabic("l\u{329}", L_SYLLABIC),
 ];
 
-/// The front vowels, beside which \[k\] and \[g\] take `k_front`.
-pub const FRONT_VOWELS: [&str; 4] = ["i", "e", "ɛ", "æ"];
+/// The front vowels (postures), beside which \[k\] and \[g\] take `k_front`.
+pub const FRONT_VOWELS: [&str; 5] = ["i", "e", "ɛ", "æ", "ɪ"];
 
 /// ASCII (and variant) spellings: `(spelling, IPA symbol)`.
 pub const ALIASES: [(&str, &str); 10] = [
@@ -589,7 +746,9 @@ fn layer(spans: &[(Aim, f64, f64)], background: Aim, end_s: f64) -> Vec<(Aim, f6
 /// the whole of a transition to or from a consonant (its formant transitions; the consonant
 /// sounds from its closure or constriction on), phonemes of one kind share it equally.
 fn sounding_share(p: &Phoneme, q: &Phoneme) -> f64 {
-    match (p.is_vowel(), q.is_vowel()) {
+    // A glide is heard as its movement: it shares the transitions beside it as a vowel would.
+    let vowel_like = |x: &Phoneme| x.is_vowel() || x.is_glide();
+    match (vowel_like(p), vowel_like(q)) {
         (true, false) => 1.0,
         (false, true) => 0.0,
         _ => 0.5,
@@ -603,6 +762,15 @@ fn sounding_share(p: &Phoneme, q: &Phoneme) -> f64 {
 /// lips 17 ms, tongue tip 37 ms, tongue body 57 ms; \[h\] has none.
 fn closing_lead_s(p: &Phoneme) -> f64 {
     match p.kind {
+        // A glide makes no closure; a flap is a quick tap of the tip, not a held closure.
+        Kind::Consonant {
+            constriction: Constriction::Glide(..) | Constriction::Flap(_) | Constriction::None,
+            ..
+        } => 0.0,
+        Kind::Consonant {
+            constriction: Constriction::Affricate { .. },
+            ..
+        } => 0.037,
         Kind::Consonant {
             constriction: Constriction::Posture(Tier::Lips, _),
             ..
@@ -719,13 +887,35 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         })
         .collect();
     for (k, &i) in vowels.iter().enumerate() {
+        let Some((first, last)) = phonemes[i].vowel_postures() else {
+            continue;
+        };
+        let end = starts.get(k + 1).map_or(end_s, |s| s.0);
+        // A diphthong moves to its second posture from a quarter of its hold on, over 40 % of
+        // the hold, so that the plant is there before the hold ends (the steady onset,
+        // transition and offset of Gay 1968, "Effect of speaking rate on diphthong formant
+        // movements", JASA 44:1570–1573).
+        let glide = (first != last).then(|| {
+            let (a, b) = (slots[i].hold_start_s, slots[i].hold_end_s);
+            (a + 0.25 * (b - a), 0.4 * (b - a))
+        });
+        let first_end = glide.map_or(end, |g| g.0);
         gestures.push(Planned {
             tier: Tier::Vowel,
             start_s: starts[k].0,
-            end_s: starts.get(k + 1).map_or(end_s, |s| s.0),
-            aim: Aim::Posture(phonemes[i].symbol),
+            end_s: first_end,
+            aim: Aim::Posture(first),
             transition_s: starts[k].1,
         });
+        if let Some((start_s, transition_s)) = glide {
+            gestures.push(Planned {
+                tier: Tier::Vowel,
+                start_s,
+                end_s: end,
+                aim: Aim::Posture(last),
+                transition_s,
+            });
+        }
     }
     // Consonants: oral gestures, and spans on the glottis and velum.
     let mut glottis = Vec::new();
@@ -736,6 +926,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             glottis: glottal,
             nasal,
             stop,
+            ..
         } = p.kind
         else {
             continue;
@@ -743,14 +934,43 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         let slot = slots[i];
         let oral = match constriction {
             Constriction::Velar => {
-                let context = phonemes[i + 1..]
+                // The vowel that follows (its first posture), or the one before (its last).
+                let next = phonemes[i + 1..]
                     .iter()
-                    .find(|q| q.is_vowel())
-                    .or_else(|| phonemes[..i].iter().rev().find(|q| q.is_vowel()));
-                let front = context.is_some_and(|v| FRONT_VOWELS.contains(&v.symbol));
+                    .find_map(|q| q.vowel_postures().map(|v| v.0));
+                let context = next.or_else(|| {
+                    phonemes[..i]
+                        .iter()
+                        .rev()
+                        .find_map(|q| q.vowel_postures().map(|v| v.1))
+                });
+                let front = context.is_some_and(|v| FRONT_VOWELS.contains(&v));
                 Some((TongueBody, if front { "k_front" } else { "k_back" }))
             }
-            Constriction::Posture(tier, name) => Some((tier, name)),
+            Constriction::Posture(tier, name) | Constriction::Glide(tier, name) => {
+                Some((tier, name))
+            }
+            Constriction::Flap(name) => Some((TongueTip, name)),
+            Constriction::Affricate { closure, release } => {
+                // The closure, then the release into the fricative on the same tier.
+                let released =
+                    slot.formed_s + AFFRICATE_CLOSURE_SHARE * (slot.hold_end_s - slot.formed_s);
+                gestures.push(Planned {
+                    tier: TongueTip,
+                    start_s: slot.onset_s,
+                    end_s: released,
+                    aim: Aim::Posture(closure),
+                    transition_s: slot.hold_start_s - slot.onset_s,
+                });
+                gestures.push(Planned {
+                    tier: TongueTip,
+                    start_s: released,
+                    end_s: slot.hold_end_s,
+                    aim: Aim::Posture(release),
+                    transition_s: AFFRICATE_RELEASE_S.min(slot.hold_end_s - released),
+                });
+                None
+            }
             Constriction::None => None,
         };
         if let Some((tier, name)) = oral {
@@ -762,6 +982,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
                 transition_s: slot.hold_start_s - slot.onset_s,
             });
         }
+        let affricate = matches!(constriction, Constriction::Affricate { .. });
         let span_end = slot.hold_end_s + tr;
         if glottal != "modal" {
             // A voiceless stop opens the glottis as its closure forms (`formed_s`), so the vowel is voiced
@@ -775,7 +996,11 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             // open through its release transition, so that a voiceless cluster opens the
             // glottis once. [h], no oral gesture, spans its approach.
             let before_vowel = phonemes.get(i + 1).is_none_or(Phoneme::is_vowel);
+            // An affricate's glottis follows its frication, as a fricative's; a glottal stop is
+            // the glottis's own closure, made over its approach and released at its hold's end.
+            let stop = stop && !affricate;
             let (start_s, end_s) = match (stop, glottal) {
+                (true, "glottal_stop") => (slot.onset_s, slot.hold_end_s),
                 (true, "voiceless") if before_vowel => {
                     (slot.formed_s, slot.hold_end_s + voice_onset_s(p))
                 }

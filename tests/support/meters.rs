@@ -1242,3 +1242,65 @@ pub fn track_back(u: &Utterance, t_from: f64, t_to: f64, start: (f64, f64)) -> (
     }
     (f2, f3)
 }
+
+// ---------------------------------------------------------------------------------------------
+// The inventory's cues (`tests/inventory.rs`).
+
+/// F1–F3 of `u` by the project's LPC in a window centred at `t` s (NaN where missing).
+pub fn formants_at(u: &Utterance, t: f64) -> [f64; 3] {
+    let mut lpc = Lpc::new(Config::default()).expect("the default LPC configuration");
+    match lpc.analyze_at(&u.samples, u.fs, t) {
+        Ok(f) => [1, 2, 3].map(|k| f.f_hz(k).unwrap_or(f64::NAN)),
+        Err(_) => [f64::NAN; 3],
+    }
+}
+
+/// F1–F3 every `hop_s` from `t0` to `t1` s, with the window's centre time; windows without three
+/// formants are left out.
+pub fn formant_track(u: &Utterance, t0: f64, t1: f64, hop_s: f64) -> Vec<(f64, [f64; 3])> {
+    let mut out = Vec::new();
+    let mut t = t0;
+    while t <= t1 + 1e-9 {
+        let f = formants_at(u, t);
+        if f.iter().all(|v| v.is_finite()) {
+            out.push((t, f));
+        }
+        t += hop_s;
+    }
+    out
+}
+
+/// The mean F1–F3 over windows every 10 ms from `t0` to `t1` s (NaN when none has three).
+pub fn mean_formants(u: &Utterance, t0: f64, t1: f64) -> [f64; 3] {
+    let track = formant_track(u, t0, t1, 0.01);
+    let n = track.len() as f64;
+    [0, 1, 2].map(|k| track.iter().map(|(_, f)| f[k]).sum::<f64>() / n)
+}
+
+/// The runs of control frames in `[t0, t1]` whose narrowest section is 0 (the tract closed),
+/// as (start, end) times: from the end of the frame before the run to the end of its last.
+pub fn closures(u: &Utterance, t0: f64, t1: f64) -> Vec<(f64, f64)> {
+    let t = u.series("t_s");
+    let a = u.series("min_area_cm2");
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    for i in 0..=t.len() {
+        let inside = i < t.len() && (t[i] as f64) >= t0 && (t[i] as f64) <= t1;
+        let closed = inside && a[i] == 0.0;
+        match (closed, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                let begin = if s > 0 { t[s - 1] as f64 } else { 0.0 };
+                out.push((begin, t[i - 1] as f64));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The gestures of `u`'s score on `tier`.
+pub fn gestures(u: &Utterance, tier: Tier) -> Vec<Gesture> {
+    u.score.gestures(tier).to_vec()
+}

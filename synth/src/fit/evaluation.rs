@@ -344,6 +344,84 @@ impl ConstrictionEval {
     }
 }
 
+/// An approximant's measurements from one context vowel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproximantEval {
+    /// The context vowel.
+    pub context: &'static str,
+    /// F1–F3 at [`APPROXIMANT_EARLY_S`] and at [`APPROXIMANT_LATE_S`], Hz (`None`: closed).
+    pub formants_hz: [Option<[f64; 3]>; 2],
+    /// Smallest section from [`APPROXIMANT_EARLY_S`] to the end of the hold, cm².
+    pub narrowest_cm2: f32,
+    /// Its distance behind the lip opening, cm.
+    pub narrowest_behind_lips_cm: f32,
+    /// Frames of that window with the tract closed anywhere.
+    pub closed_frames: usize,
+    /// The plant's guard tripped.
+    pub fault: bool,
+}
+
+impl ApproximantEval {
+    /// From a run, formants on `search`.
+    pub fn new(context: &'static str, run: &ConsonantRun, search: &Search) -> Self {
+        let mut narrowest = (f32::MAX, 0.0);
+        let mut closed = 0;
+        for o in run
+            .frames
+            .iter()
+            .filter(|o| o.t_s >= APPROXIMANT_EARLY_S - 1e-6)
+        {
+            let k = o.narrowest();
+            if o.area_cm2[k] < narrowest.0 {
+                narrowest = (o.area_cm2[k], o.behind_lips_cm[k]);
+            }
+            if o.closed() {
+                closed += 1;
+            }
+        }
+        ApproximantEval {
+            context,
+            formants_hz: [
+                formants(&run.early_area, search),
+                formants(&run.end_area, search),
+            ],
+            narrowest_cm2: narrowest.0,
+            narrowest_behind_lips_cm: narrowest.1,
+            closed_frames: closed,
+            fault: run.fault,
+        }
+    }
+}
+
+/// Objective of an approximant against its goal: per measuring time the squared log-excess of
+/// each formant over its bounds (aimed 3 % inside them), in units of ln 1.1; the squared
+/// log-shortfall of the narrowest section below the smallest allowed (aimed 10 % above it) in
+/// units of ln 1.5; 10 for a closure.
+pub(super) fn approximant_cost(g: &ApproximantGoal, e: &ApproximantEval) -> f64 {
+    let mut c = 0.0;
+    let unit = 1.1f64.ln();
+    for f in &e.formants_hz {
+        match f {
+            Some(f) => {
+                for (k, [lo, hi]) in g.formants_hz.iter().enumerate() {
+                    let (lo, hi) = (lo * 1.03, hi / 1.03);
+                    let d = (lo / f[k]).ln().max((f[k] / hi).ln()).max(0.0) / unit;
+                    c += d * d;
+                }
+            }
+            None => c += 20.0,
+        }
+    }
+    let floor = f64::from(g.min_area_cm2) * LIMIT_MARGIN;
+    let a = f64::from(e.narrowest_cm2.max(0.005));
+    let d = (floor / a).ln().max(0.0) / 1.5f64.ln();
+    c += d * d;
+    if e.closed_frames > 0 {
+        c += 10.0;
+    }
+    c
+}
+
 /// What an evaluation measured.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Eval {
@@ -351,8 +429,10 @@ pub enum Eval {
     Vowel(VowelEval),
     /// A stop, per context.
     Closure(Vec<ContextClosure>),
-    /// A constriction.
-    Constriction(ConstrictionEval),
+    /// A constriction, per context.
+    Constriction(Vec<ConstrictionEval>),
+    /// An approximant, per context.
+    Approximant(Vec<ApproximantEval>),
 }
 
 /// Cost of closing at `t_s`: 0 up to the preferred time, 2 at the latest, quadratic between,
@@ -389,6 +469,13 @@ pub fn goal_cost(goal: &Goal, eval: &Eval) -> f64 {
             match (e.z(g), e.drift_sd(g)) {
                 (Some(z), Some(d)) => {
                     c += z[0] * z[0] + z[1] * z[1] + 0.25 * z[2] * z[2];
+                    // A highest F3 is a limit like the others, aimed 2 % inside.
+                    if let (Some((max, _)), Some(f)) = (g.f3_max_hz, e.formants_hz) {
+                        let x = (f[2] - max / VOWEL_LIMIT_MARGIN) / g.sd_hz[2];
+                        if x > 0.0 {
+                            c += LIMIT_STEP + 20.0 * x * x;
+                        }
+                    }
                     for v in d {
                         let x = v - MAX_DRIFT_SD / VOWEL_LIMIT_MARGIN;
                         if x > 0.0 {
@@ -425,12 +512,25 @@ pub fn goal_cost(goal: &Goal, eval: &Eval) -> f64 {
             }
             total / cs.len().max(1) as f64
         }
-        (Goal::Constriction(_), Eval::Constriction(e)) => {
-            if e.fault {
-                100.0 * INFEASIBLE
-            } else {
-                e.cost
-            }
+        (Goal::Constriction(_), Eval::Constriction(es)) => {
+            let total: f64 = es
+                .iter()
+                .map(|e| if e.fault { 100.0 * INFEASIBLE } else { e.cost })
+                .sum();
+            total / es.len().max(1) as f64
+        }
+        (Goal::Approximant(g), Eval::Approximant(es)) => {
+            let total: f64 = es
+                .iter()
+                .map(|e| {
+                    if e.fault {
+                        100.0 * INFEASIBLE
+                    } else {
+                        approximant_cost(g, e)
+                    }
+                })
+                .sum();
+            total / es.len().max(1) as f64
         }
         _ => 100.0 * INFEASIBLE,
     }
@@ -453,6 +553,11 @@ pub fn misses(goal: &Goal, eval: &Eval) -> Vec<String> {
                     }
                 }
                 None => out.push("no formants (closed tract)".into()),
+            }
+            if let (Some((max, _)), Some(f)) = (g.f3_max_hz, e.formants_hz)
+                && f[2] > max
+            {
+                out.push(format!("F3 {:.0} Hz > {max:.0} Hz", f[2]));
             }
             match e.drift_sd(g) {
                 Some(d) => {
@@ -519,42 +624,91 @@ pub fn misses(goal: &Goal, eval: &Eval) -> Vec<String> {
                 }
             }
         }
-        (Goal::Constriction(g), Eval::Constriction(e)) => {
-            let from = e.context;
-            if e.fault {
-                out.push(format!("from {from}: the plant's guard tripped"));
+        (Goal::Approximant(g), Eval::Approximant(es)) => {
+            for e in es {
+                let from = e.context;
+                if e.fault {
+                    out.push(format!("from {from}: the plant's guard tripped"));
+                }
+                if e.closed_frames > 0 {
+                    out.push(format!("from {from}: closed in {} frames", e.closed_frames));
+                }
+                if e.narrowest_cm2 < g.min_area_cm2 {
+                    out.push(format!(
+                        "from {from}: narrowest {:.3} cm² < {} cm²",
+                        e.narrowest_cm2, g.min_area_cm2
+                    ));
+                }
+                for (f, t) in e
+                    .formants_hz
+                    .iter()
+                    .zip([APPROXIMANT_EARLY_S, APPROXIMANT_LATE_S])
+                {
+                    let Some(f) = f else {
+                        out.push(format!("from {from}: no formants at {t:.3} s (closed)"));
+                        continue;
+                    };
+                    for (k, [lo, hi]) in g.formants_hz.iter().enumerate() {
+                        if f[k] < *lo || f[k] > *hi {
+                            out.push(format!(
+                                "from {from}: F{} {:.0} Hz at {t:.3} s, not within {}",
+                                k + 1,
+                                f[k],
+                                bounds_text([*lo, *hi])
+                            ));
+                        }
+                    }
+                }
             }
-            if e.closed_frames > 0 {
-                out.push(format!(
-                    "from {from}: closed in {} of {} frames",
-                    e.closed_frames, e.frames
-                ));
-            }
-            if e.area_cm2[0] < g.area_cm2[0] || e.area_cm2[1] > g.area_cm2[1] {
-                out.push(format!(
-                    "from {from}: narrowest {:.3}–{:.3} cm², not within {}–{} cm²",
-                    e.area_cm2[0], e.area_cm2[1], g.area_cm2[0], g.area_cm2[1]
-                ));
-            }
-            if let Some([n, f]) = g.behind_lips_cm
-                && (e.behind_lips_cm[0] < n || e.behind_lips_cm[1] > f)
-            {
-                out.push(format!(
-                    "from {from}: {:.2}–{:.2} cm behind the lips, not within {n}–{f} cm",
-                    e.behind_lips_cm[0], e.behind_lips_cm[1]
-                ));
-            }
-            if !g.places.is_empty() && e.places.iter().any(|p| !g.places.contains(p)) {
-                out.push(format!(
-                    "from {from}: at the {}, not the {}",
-                    names(&e.places),
-                    names(g.places)
-                ));
+        }
+        (Goal::Constriction(g), Eval::Constriction(es)) => {
+            for e in es {
+                let from = e.context;
+                if e.fault {
+                    out.push(format!("from {from}: the plant's guard tripped"));
+                }
+                if e.closed_frames > 0 {
+                    out.push(format!(
+                        "from {from}: closed in {} of {} frames",
+                        e.closed_frames, e.frames
+                    ));
+                }
+                if e.area_cm2[0] < g.area_cm2[0] || e.area_cm2[1] > g.area_cm2[1] {
+                    out.push(format!(
+                        "from {from}: narrowest {:.3}–{:.3} cm², not within {}–{} cm²",
+                        e.area_cm2[0], e.area_cm2[1], g.area_cm2[0], g.area_cm2[1]
+                    ));
+                }
+                if let Some([n, f]) = g.behind_lips_cm
+                    && (e.behind_lips_cm[0] < n || e.behind_lips_cm[1] > f)
+                {
+                    out.push(format!(
+                        "from {from}: {:.2}–{:.2} cm behind the lips, not within {n}–{f} cm",
+                        e.behind_lips_cm[0], e.behind_lips_cm[1]
+                    ));
+                }
+                if !g.places.is_empty() && e.places.iter().any(|p| !g.places.contains(p)) {
+                    out.push(format!(
+                        "from {from}: at the {}, not the {}",
+                        names(&e.places),
+                        names(g.places)
+                    ));
+                }
             }
         }
         _ => out.push("the evaluation does not match the goal".into()),
     }
     out
+}
+
+/// A formant range in words: "at most 1800 Hz", "at least 2150 Hz", "300–450 Hz".
+pub(super) fn bounds_text([lo, hi]: [f64; 2]) -> String {
+    match (lo > 0.0, hi.is_finite()) {
+        (false, true) => format!("at most {hi:.0} Hz"),
+        (true, false) => format!("at least {lo:.0} Hz"),
+        (true, true) => format!("{lo:.0}–{hi:.0} Hz"),
+        (false, false) => "any".into(),
+    }
 }
 
 pub(super) fn names(places: &[Place]) -> String {

@@ -29,6 +29,11 @@ pub const CONSONANT_HOLD_S: f32 = 0.15;
 pub const CONSTRICTION_FROM_S: f32 = 0.15;
 /// Deepest penetration of the tongue into a wall a stop may cause, mm.
 pub const MAX_PENETRATION_MM: f32 = 1.0;
+/// An approximant's formants are measured this long after its transition starts, s (25 ms
+/// after the commands arrive: a glide's extreme, which it leaves at once) …
+pub const APPROXIMANT_EARLY_S: f32 = 0.1;
+/// … and at the end of the hold, s.
+pub const APPROXIMANT_LATE_S: f32 = TRANSITION_S + CONSONANT_HOLD_S;
 
 /// Hillenbrand et al. (1995), steady-state statistics by group and vowel.
 pub(super) const HILLENBRAND_CSV: &str = include_str!("../../data/vowels_hillenbrand_1995.csv");
@@ -171,6 +176,21 @@ pub struct VowelGoal {
     pub sd_hz: [f64; 3],
     /// Where the numbers come from.
     pub source: String,
+    /// Highest F3 the vowel may have, Hz, with its source (an r-coloured vowel's low F3).
+    pub f3_max_hz: Option<(f64, &'static str)>,
+}
+
+/// Formant bounds of an approximant (a glide or \[ɹ\]), measured in a context vowel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproximantGoal {
+    /// Lowest and highest F1, F2, F3, Hz (0 and infinity: unbounded).
+    pub formants_hz: [[f64; 2]; 3],
+    /// Smallest section it may have, cm² (narrower would be a fricative).
+    pub min_area_cm2: f32,
+    /// The vowels it is made from.
+    pub contexts: &'static [&'static str],
+    /// Where the bounds come from.
+    pub source: &'static str,
 }
 
 /// A closure of the tract.
@@ -197,8 +217,8 @@ pub struct ConstrictionGoal {
     pub behind_lips_cm: Option<[f32; 2]>,
     /// Places allowed for it (empty: any).
     pub places: &'static [Place],
-    /// The vowel it is made from.
-    pub context: &'static str,
+    /// The vowels it is made from.
+    pub contexts: &'static [&'static str],
     /// Whether the constriction is the lips' (else the narrowest grid line).
     pub at_lips: bool,
 }
@@ -212,6 +232,8 @@ pub enum Goal {
     Closure(ClosureGoal),
     /// A narrow opening.
     Constriction(ConstrictionGoal),
+    /// Formants of an open tract that a consonant shapes.
+    Approximant(ApproximantGoal),
 }
 
 /// One posture to fit: its goal and the channels it may set (sets tried in order).
@@ -303,6 +325,7 @@ pub fn hillenbrand_men(ipa: &str) -> Result<VowelGoal> {
             mean_hz,
             sd_hz,
             source: format!("Hillenbrand et al. 1995, men, {ipa}"),
+            f3_max_hz: None,
         });
     }
     Err(Error::Internal(format!(
@@ -381,32 +404,64 @@ pub(super) fn hint(lambda: &[(Muscle, f32)], jaw: [f32; 2], larynx: f32) -> Vec<
 /// Every posture of the table with its goal, in table order.
 pub fn specs() -> Result<Vec<Spec>> {
     let mut out = Vec::new();
+    use Muscle::{Gga, Ggp, Hyo, Il, Sl, Sty, Ver};
     let vowel = |name: &'static str, goal: VowelGoal| Spec {
         name,
         kind: PostureKind::Vowel,
         goal: Goal::Vowel(goal),
         channel_sets: vec![vowel_channels()],
-        hint: Vec::new(),
+        // [ɝ] is searched from a bunched tongue as well: the tip and blade raised toward the
+        // palate (GGA relaxed, SL and IL recruited), the dorsum up (GGP, STY), the lips rounded,
+        // after the channels the fit of `r` sets.
+        hint: if name == "ɝ" {
+            let mut h = hint(
+                &[
+                    (Ggp, -6.0),
+                    (Gga, 18.0),
+                    (Sl, -13.0),
+                    (Il, -18.0),
+                    (Sty, -5.0),
+                ],
+                [4.0, 0.0],
+                0.0,
+            );
+            h.push((Channel::LIP_APERTURE, 6.0));
+            h.push((Channel::LIP_PROTRUSION, 6.0));
+            h
+        } else {
+            Vec::new()
+        },
     };
-    // Every vowel but ə from the table; ə after them.
-    for name in VOWELS.into_iter().filter(|&v| v != "ə") {
+    // Every vowel from the table in the library's order, ə from the uniform tube.
+    let uh = hillenbrand_men("ʌ")?;
+    for name in VOWELS {
+        if name == "ə" {
+            out.push(vowel(
+                "ə",
+                VowelGoal {
+                    mean_hz: [500.0, 1500.0, 2500.0],
+                    sd_hz: uh.sd_hz,
+                    source: "uniform tube, with the SDs of ʌ (Hillenbrand et al. 1995, men)".into(),
+                    f3_max_hz: None,
+                },
+            ));
+            continue;
+        }
         let ipa = if name == "a" { "ɑ" } else { name };
         let mut g = hillenbrand_men(ipa)?;
         if name == "a" {
             g.source = "Hillenbrand et al. 1995, men, ɑ (no row for a)".into();
         }
+        if name == "ɝ" {
+            // The r-colouring is the low F3 (Hillenbrand's men: 1711 ± 108 Hz); the goal
+            // requires it, not only fits it at a quarter weight.
+            g.f3_max_hz = Some((
+                1800.0,
+                "r-coloured: F3 at most 1800 Hz (Hillenbrand et al. 1995, men, 1711 ± 108)",
+            ));
+        }
         out.push(vowel(name, g));
     }
-    let uh = hillenbrand_men("ʌ")?;
-    out.push(vowel(
-        "ə",
-        VowelGoal {
-            mean_hz: [500.0, 1500.0, 2500.0],
-            sd_hz: uh.sd_hz,
-            source: "uniform tube, with the SDs of ʌ (Hillenbrand et al. 1995, men)".into(),
-        },
-    ));
-    use Muscle::{Gga, Ggp, Hyo, Il, Sl, Sty, Ver};
     let body = |name, places, spans, contexts, hint| Spec {
         name,
         kind: PostureKind::Consonant(Tier::TongueBody),
@@ -469,24 +524,27 @@ pub fn specs() -> Result<Vec<Spec>> {
             8.0,
         ),
     });
-    let tip = |name, area_cm2, behind_lips_cm, places, extra: &[Free], hint| Spec {
+    let tip = |name, area_cm2, behind_lips_cm, places, contexts, extra: &[Free], hint| Spec {
         name,
         kind: PostureKind::Consonant(Tier::TongueTip),
         goal: Goal::Constriction(ConstrictionGoal {
             area_cm2,
             behind_lips_cm,
             places,
-            context: "a",
+            contexts,
             at_lips: false,
         }),
         channel_sets: tip_channels(extra),
         hint,
     };
+    // [s] and [ʃ] are made from the open, the front and the back vowel alike (a fricative
+    // between [i i] or [u u] must not close nor stay open).
     out.push(tip(
         "s",
         [0.05, 0.15],
         Some([1.5, 2.5]),
         &[],
+        &["a", "i", "u"],
         &[],
         hint(
             &[
@@ -507,6 +565,7 @@ pub fn specs() -> Result<Vec<Spec>> {
         [0.06, 0.15],
         Some([2.5, 4.0]),
         &[],
+        &["a", "i", "u"],
         &[
             free(Channel::LIP_PROTRUSION, 3.0, 8.0),
             free(Channel::LIP_APERTURE, 4.0, 10.0),
@@ -530,6 +589,7 @@ pub fn specs() -> Result<Vec<Spec>> {
         [0.2, 0.4],
         None,
         &[Place::Alveolar],
+        &["a"],
         &[],
         Vec::new(),
     ));
@@ -556,11 +616,103 @@ pub fn specs() -> Result<Vec<Spec>> {
             area_cm2: [0.05, 0.12],
             behind_lips_cm: None,
             places: &[Place::Labial],
-            context: "a",
+            contexts: &["a"],
             at_lips: true,
         }),
         channel_sets: vec![vec![free(Channel::LIP_APERTURE, 0.0, 8.0)]],
         hint: Vec::new(),
     });
+    let approximant = |name, tier, formants_hz, min_area_cm2, source, channel_sets| Spec {
+        name,
+        kind: PostureKind::Consonant(tier),
+        goal: Goal::Approximant(ApproximantGoal {
+            formants_hz,
+            min_area_cm2,
+            contexts: &["a"],
+            source,
+        }),
+        channel_sets,
+        hint: Vec::new(),
+    };
+    const OPEN: [f64; 2] = [0.0, f64::INFINITY];
+    // [ɹ]: the tongue bunched or its tip raised, with the lips rounded; its F3 is the lowest of
+    // any English sound, about 1600 Hz in men (Hagiwara 1995), 2000 Hz at most.
+    let rounded = [
+        free(Channel::LIP_PROTRUSION, 2.0, 12.0),
+        free(Channel::LIP_APERTURE, 3.0, 14.0),
+    ];
+    out.push(approximant(
+        "r",
+        Tier::TongueTip,
+        [OPEN, OPEN, [0.0, 1850.0]],
+        0.1,
+        "F3 at most 1850 Hz, a margin below the 2000 Hz of the cue (Hagiwara 1995, men: about \
+         1600 Hz; Espy-Wilson et al. 2000: constriction about 0.1–0.3 cm²)",
+        tip_channels(&rounded),
+    ));
+    // [w]: the lips narrow and rounded and the dorsum high and back, F1 and F2 low (Stevens
+    // 1998, §9.3: F2 near 700–800 Hz in men).
+    let labial_velar = {
+        let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
+        v.push(whole(Channel::JAW));
+        v.push(free(Channel::LIP_APERTURE, 2.0, 8.0));
+        v.push(free(Channel::LIP_PROTRUSION, 3.0, 12.0));
+        v
+    };
+    out.push(approximant(
+        "w",
+        Tier::TongueBody,
+        [[0.0, 450.0], [0.0, 850.0], OPEN],
+        0.08,
+        "F1 at most 450 Hz, F2 at most 850 Hz (Stevens 1998, §9.3: F2 about 700–800 Hz)",
+        vec![labial_velar],
+    ));
+    // [j]: the dorsum against the hard palate, narrower than [i], F1 low and F2 high (Stevens
+    // 1998, §9.3: F2 about 2200 Hz or above in men).
+    let palatal = {
+        let mut v: Vec<Free> = Muscle::ALL.into_iter().map(lam).collect();
+        v.push(whole(Channel::JAW));
+        v.push(whole(Channel::JAW_TRANSLATION));
+        v.push(whole(Channel::LARYNX));
+        v.push(free(Channel::LIP_APERTURE, 4.0, 25.0));
+        v.push(whole(Channel::LIP_PROTRUSION));
+        v
+    };
+    let mut j = approximant(
+        "j",
+        Tier::TongueBody,
+        [[0.0, 420.0], [2100.0, f64::INFINITY], OPEN],
+        0.1,
+        "F1 at most 420 Hz, F2 at least 2100 Hz, a margin above the 2000 Hz of the cue \
+         (Stevens 1998, §9.3: F2 about 2200 Hz)",
+        vec![palatal],
+    );
+    // Searched from the fitted [i] as well, which [j] narrows.
+    j.hint = hint(
+        &[
+            (Ggp, 18.1),
+            (Gga, 1.6),
+            (Hyo, 9.4),
+            (Sty, -11.0),
+            (Ver, -0.7),
+            (Sl, -20.0),
+        ],
+        [3.0, 0.0],
+        15.0,
+    );
+    j.hint.push((Channel::LIP_APERTURE, 25.0));
+    j.hint.push((Channel::LIP_PROTRUSION, -1.6));
+    out.push(j);
+    // [θ ð]: the tongue tip at the upper incisors' edge, a narrow slit (Stevens 1998, §8.4: a
+    // nonsibilant with no obstacle in front of its constriction, of about 0.1 cm²).
+    out.push(tip(
+        "th",
+        [0.05, 0.2],
+        Some([0.5, 1.4]),
+        &[Place::Alveolar],
+        &["a"],
+        &[],
+        Vec::new(),
+    ));
     Ok(out)
 }

@@ -25,12 +25,24 @@
 //!   within 100 ms; `t` (the tip muscles GGA SL IL, then with GGP, then with the jaw if those
 //!   do not suffice) at the alveolar ridge from `a` within 75 ms; `p` (lip aperture only) at the
 //!   lips from `a` within 50 ms.
-//! - **Constrictions** from `a`, in every frame of the second half of the hold (150–225 ms after
-//!   the shift starts), the narrowest section open and in range: `s` 0.05–0.15 cm², 1.5–2.5 cm
-//!   behind the lip opening; `sh` 0.1–0.3 cm², 2.5–4 cm behind it, lips rounded (protruded 3–8 mm, 4–10 mm apart:
-//!   the front cavity of a postalveolar); `l`
-//!   (in the midsagittal area function a lateral is an open constriction) 0.2–0.4 cm² at the
-//!   alveolar ridge; `f` (lip aperture only) 0.1–0.2 cm² at the lips.
+//! - **Constrictions** from their context vowels, in every frame of the second half of the hold
+//!   (150–225 ms after the shift starts), the narrowest section open and in range: `s` from `a`,
+//!   `i` and `u`, 0.05–0.15 cm², 1.5–2.5 cm behind the lip opening; `sh` from `a`, `i` and `u`,
+//!   0.06–0.15 cm², 2.5–4 cm behind it, lips rounded (protruded 3–8 mm, 4–10 mm apart: the
+//!   front cavity of a postalveolar); `l` from `a` (in the midsagittal area function a lateral
+//!   is an open constriction) 0.2–0.4 cm² at the alveolar ridge; `f` (lip aperture only) from
+//!   `a`, 0.05–0.12 cm² at the lips; `th` (\[θ ð\]) from `a`, 0.05–0.2 cm² at the alveolar
+//!   place 0.5–1.4 cm behind the lip opening (the tip at the incisors' edge; Stevens 1998, §8.4).
+//! - **Approximants** (\[ɹ w j\]) from `a`: at 100 ms (25 ms after the commands arrive, a
+//!   glide's extreme) and at the end of the hold, the area function's formants within bounds
+//!   and its narrowest section above a floor, never closed: `r` F3 ≤ 1850 Hz (Hagiwara 1995: about
+//!   1600 Hz in men), ≥ 0.1 cm², with rounded lips; `w` F1 ≤ 450, F2 ≤ 850 Hz (Stevens 1998,
+//!   §9.3), ≥ 0.08 cm²; `j` F1 ≤ 420, F2 ≥ 2100 Hz (Stevens 1998, §9.3), ≥ 0.1 cm². The
+//!   objective is the squared log-excess of each formant over its bounds (aimed 3 % inside) in
+//!   units of ln 1.1, of the floor over the narrowest section in units of ln 1.5, and 10 for a
+//!   closure.
+//! - `ɝ` is a vowel goal whose F3 must also be at most 1800 Hz (a limit in the objective, as the
+//!   drift is).
 //!
 //! A wall place is the region of the outer wall a grid line meets, as [`tractus_core::geometry`]
 //! classifies it: pharynx, velum (posterior nasal spine to uvula), hard palate, alveolar ridge
@@ -220,7 +232,7 @@ mod tests {
             area_cm2: [0.05, 0.15],
             behind_lips_cm: Some([1.5, 2.5]),
             places: &[],
-            context: "a",
+            contexts: &["a"],
             at_lips: false,
         };
         let places = [

@@ -114,13 +114,20 @@ impl Rig {
         let mut plant = settled.clone();
         let dt = plant.params().frame_s;
         let n = self.frames(TRANSITION_S + CONSONANT_HOLD_S);
+        let early = self.frames(APPROXIMANT_EARLY_S);
         let mut frames = Vec::with_capacity(n);
+        let mut early_area = *plant.area_function();
         for k in 1..=n {
             plant.step(&ramp(from, to, k as f32 * dt / TRANSITION_S));
             frames.push(self.observe(&plant, k as f32 * dt));
+            if k == early {
+                early_area = *plant.area_function();
+            }
         }
         ConsonantRun {
             frames,
+            early_area,
+            end_area: *plant.area_function(),
             fault: plant.fault().is_some() || plant.silenced(),
         }
     }
@@ -255,6 +262,10 @@ impl Obs {
 pub struct ConsonantRun {
     /// Every frame.
     pub frames: Vec<Obs>,
+    /// The area function at [`APPROXIMANT_EARLY_S`].
+    pub early_area: AreaFunction,
+    /// The area function at the end of the hold ([`APPROXIMANT_LATE_S`]).
+    pub end_area: AreaFunction,
     /// Whether the plant's guard tripped.
     pub fault: bool,
 }

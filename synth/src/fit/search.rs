@@ -31,7 +31,8 @@ impl<'a> Problem<'a> {
         let names: &[&'static str] = match &spec.goal {
             Goal::Vowel(_) => &[],
             Goal::Closure(g) => g.contexts,
-            Goal::Constriction(g) => std::slice::from_ref(&g.context),
+            Goal::Constriction(g) => g.contexts,
+            Goal::Approximant(g) => g.contexts,
         };
         let mut contexts = Vec::new();
         for &name in names {
@@ -76,17 +77,36 @@ impl<'a> Problem<'a> {
                     })
                     .collect(),
             ),
-            Goal::Constriction(g) => {
-                let c = &self.contexts[0];
-                let run = self
-                    .rig
-                    .run_consonant(&c.settled, &c.command, &command(&c.command, p));
-                Eval::Constriction(ConstrictionEval::new(
-                    c.name,
-                    &run,
-                    g,
-                    self.rig.section_places(),
-                ))
+            Goal::Constriction(g) => Eval::Constriction(
+                self.contexts
+                    .iter()
+                    .map(|c| {
+                        let run =
+                            self.rig
+                                .run_consonant(&c.settled, &c.command, &command(&c.command, p));
+                        ConstrictionEval::new(c.name, &run, g, self.rig.section_places())
+                    })
+                    .collect(),
+            ),
+            Goal::Approximant(_) => {
+                let search = if fine {
+                    Search::default()
+                } else {
+                    coarse_search()
+                };
+                Eval::Approximant(
+                    self.contexts
+                        .iter()
+                        .map(|c| {
+                            let run = self.rig.run_consonant(
+                                &c.settled,
+                                &c.command,
+                                &command(&c.command, p),
+                            );
+                            ApproximantEval::new(c.name, &run, &search)
+                        })
+                        .collect(),
+                )
             }
         }
     }
@@ -400,8 +420,21 @@ pub fn fit_table(
     let specs = specs()?;
     check_names(&specs, only)?;
     let rig = Rig::new()?;
-    let mut table = checked_in_table(&specs)?;
     let selected = |n: &str| only.is_empty() || only.iter().any(|o| o == n);
+    // A posture new to the specs starts from nothing; it must be fitted.
+    let mut table = Vec::with_capacity(specs.len());
+    for s in &specs {
+        match LIBRARY.articulatory.iter().find(|p| p.name == s.name) {
+            Some(p) => table.push(*p),
+            None if selected(s.name) => table.push(template(s)),
+            None => {
+                return Err(Error::Internal(format!(
+                    "the library has no posture {:?}: fit it (--only {})",
+                    s.name, s.name
+                )));
+            }
+        }
+    }
     let mut rows: Vec<Option<Row>> = vec![None; specs.len()];
     for (i, spec) in specs.iter().enumerate() {
         if selected(spec.name) {

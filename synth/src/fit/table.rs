@@ -9,10 +9,22 @@ use tractus_core::postures::{Posture, PostureKind};
 /// The goal of `spec` in words.
 pub fn goal_text(spec: &Spec) -> String {
     match &spec.goal {
-        Goal::Vowel(g) => format!(
-            "F1 {:.0} ± {:.0}, F2 {:.0} ± {:.0}, F3 {:.0} ± {:.0} Hz ({})",
-            g.mean_hz[0], g.sd_hz[0], g.mean_hz[1], g.sd_hz[1], g.mean_hz[2], g.sd_hz[2], g.source
-        ),
+        Goal::Vowel(g) => {
+            let mut t = format!(
+                "F1 {:.0} ± {:.0}, F2 {:.0} ± {:.0}, F3 {:.0} ± {:.0} Hz ({})",
+                g.mean_hz[0],
+                g.sd_hz[0],
+                g.mean_hz[1],
+                g.sd_hz[1],
+                g.mean_hz[2],
+                g.sd_hz[2],
+                g.source
+            );
+            if let Some((max, source)) = g.f3_max_hz {
+                let _ = write!(t, "; F3 at most {max:.0} Hz ({source})");
+            }
+            t
+        }
         Goal::Closure(g) => format!(
             "closure at the {} from {} within {:.0} ms, held {:.0} ms",
             names(g.places),
@@ -33,8 +45,26 @@ pub fn goal_text(spec: &Spec) -> String {
             if !g.places.is_empty() && !g.at_lips {
                 let _ = write!(t, ", at the {}", names(g.places));
             }
-            let _ = write!(t, ", open, from {}", g.context);
+            let _ = write!(t, ", open, from {}", g.contexts.join(" and "));
             t
+        }
+        Goal::Approximant(g) => {
+            let mut parts: Vec<String> = g
+                .formants_hz
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b[0] > 0.0 || b[1].is_finite())
+                .map(|(k, b)| format!("F{} {}", k + 1, bounds_text(*b)))
+                .collect();
+            parts.push(format!(
+                "narrowest ≥ {} cm², open, at {:.3} and {:.3} s, from {} ({})",
+                g.min_area_cm2,
+                APPROXIMANT_EARLY_S,
+                APPROXIMANT_LATE_S,
+                g.contexts.join(" and "),
+                g.source
+            ));
+            parts.join(", ")
         }
     }
 }
@@ -90,20 +120,53 @@ pub fn achieved_text(row: &Row) -> String {
             })
             .collect::<Vec<_>>()
             .join("; "),
-        (_, Eval::Constriction(c)) => format!(
-            "from {}: narrowest {:.3}–{:.3} cm², {:.2}–{:.2} cm behind the lips, at the {}{}",
-            c.context,
-            c.area_cm2[0],
-            c.area_cm2[1],
-            c.behind_lips_cm[0],
-            c.behind_lips_cm[1],
-            names(&c.places),
-            if c.closed_frames == 0 {
-                ", open".to_string()
-            } else {
-                format!(", closed in {} frames", c.closed_frames)
-            }
-        ),
+        (_, Eval::Constriction(cs)) => cs
+            .iter()
+            .map(|c| {
+                format!(
+                    "from {}: narrowest {:.3}–{:.3} cm², {:.2}–{:.2} cm behind the lips, at the \
+                     {}{}",
+                    c.context,
+                    c.area_cm2[0],
+                    c.area_cm2[1],
+                    c.behind_lips_cm[0],
+                    c.behind_lips_cm[1],
+                    names(&c.places),
+                    if c.closed_frames == 0 {
+                        ", open".to_string()
+                    } else {
+                        format!(", closed in {} frames", c.closed_frames)
+                    }
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        (_, Eval::Approximant(cs)) => cs
+            .iter()
+            .map(|c| {
+                let f = |x: &Option<[f64; 3]>| match x {
+                    Some(f) => format!("F1 {:.0}, F2 {:.0}, F3 {:.0} Hz", f[0], f[1], f[2]),
+                    None => "closed".into(),
+                };
+                format!(
+                    "from {}: at {:.3} s {}, at {:.3} s {}, narrowest {:.3} cm² {:.1} cm behind the \
+                     lips{}",
+                    c.context,
+                    APPROXIMANT_EARLY_S,
+                    f(&c.formants_hz[0]),
+                    APPROXIMANT_LATE_S,
+                    f(&c.formants_hz[1]),
+                    c.narrowest_cm2,
+                    c.narrowest_behind_lips_cm,
+                    if c.closed_frames == 0 {
+                        ", open".to_string()
+                    } else {
+                        format!(", closed in {} frames", c.closed_frames)
+                    }
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
         _ => String::new(),
     }
 }

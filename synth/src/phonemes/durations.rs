@@ -50,9 +50,34 @@ use super::{Kind, Phoneme};
 
 /// Klatt's (1979) inherent and minimum durations, ms, of a segment of the inventory (`None`
 /// for any other symbol). The vowel `a`, which the posture library makes as an open back vowel,
-/// takes \[ɑ\]'s.
+/// takes \[ɑ\]'s. Where his table has no segment of the inventory:
+/// - \[ɚ\] takes \[ɝ\]'s (it is the unstressed ɝ: rule 7 shortens it);
+/// - an affricate is its closure, Klatt's \[t\] (75/50), then its frication, his CH or JH
+///   (70/50): 145/100;
+/// - the flap: Klatt's DX is 20 ms inherent and minimum alike; here 25/20, the about 25 ms of a
+///   flap's closure (Zue & Laferriere 1979, "Acoustic study of medial /t, d/ in American
+///   English", JASA 66:1039–1050), so that the rules have a part to compress;
+/// - \[ʔ\] takes Klatt's \[t\] (75/50), the stop it replaces in English;
+/// - the syllabic \[n̩ l̩\] take \[ɝ\]'s (180/80), a syllabic sonorant's nucleus as \[ɝ\] is.
 pub fn inherent_and_minimum_ms(symbol: &str) -> Option<(f64, f64)> {
     Some(match symbol {
+        "ɪ" => (135.0, 40.0),
+        "ɝ" | "ɚ" => (180.0, 80.0),
+        "aɪ" => (250.0, 150.0),
+        "aʊ" => (240.0, 100.0),
+        "ɔɪ" => (280.0, 150.0),
+        "eɪ" => (180.0, 100.0),
+        "oʊ" => (220.0, 80.0),
+        "θ" => (90.0, 60.0),
+        "ð" => (50.0, 30.0),
+        "ʒ" => (70.0, 40.0),
+        "tʃ" | "dʒ" => (145.0, 100.0),
+        "ɹ" => (80.0, 30.0),
+        "w" => (80.0, 60.0),
+        "j" => (80.0, 40.0),
+        "ɾ" => (25.0, 20.0),
+        "ʔ" => (75.0, 50.0),
+        "n\u{329}" | "l\u{329}" => (180.0, 80.0),
         "i" => (155.0, 55.0),
         "e" => (180.0, 100.0),
         "ɛ" => (150.0, 70.0),
@@ -103,7 +128,7 @@ enum Manner {
 
 fn manner(symbol: &str) -> Manner {
     match symbol {
-        "v" | "z" => Manner::VoicedFricative,
+        "v" | "z" | "ð" | "ʒ" => Manner::VoicedFricative,
         "b" | "d" | "g" => Manner::VoicedPlosive,
         "m" | "n" | "ŋ" => Manner::Nasal,
         "p" | "t" | "k" => Manner::VoicelessPlosive,
@@ -113,14 +138,17 @@ fn manner(symbol: &str) -> Manner {
 
 /// Sonorants other than vowels, which rule 11 lengthens after a voiceless plosive.
 fn is_sonorant_consonant(symbol: &str) -> bool {
-    matches!(symbol, "m" | "n" | "ŋ" | "l")
+    matches!(
+        symbol,
+        "m" | "n" | "ŋ" | "l" | "ɹ" | "w" | "j" | "n\u{329}" | "l\u{329}"
+    )
 }
 
 /// Each phoneme's syllable (0-based) and the number of syllables, by the module doc's
 /// syllabification. Without a vowel every phoneme is in syllable 0 of 1.
 fn syllables(phonemes: &[Phoneme]) -> (Vec<usize>, usize) {
     let nuclei: Vec<usize> = (0..phonemes.len())
-        .filter(|&i| phonemes[i].is_vowel())
+        .filter(|&i| phonemes[i].is_nucleus())
         .collect();
     let count = nuclei.len().max(1);
     let mut syllable = vec![0; phonemes.len()];
@@ -152,16 +180,17 @@ pub fn durations_ms(phonemes: &[Phoneme]) -> Vec<f64> {
     let marked = phonemes.iter().any(|p| p.stress_mark);
     let mut stressed = vec![true; count];
     for (i, p) in phonemes.iter().enumerate() {
-        if p.is_vowel() {
+        if p.is_nucleus() {
+            // [ɚ] and the syllabic consonants are unstressed as [ə] is.
             stressed[syllable[i]] = if marked {
                 p.stress_mark
             } else {
-                p.symbol != "ə"
+                p.is_vowel() && !matches!(p.symbol, "ə" | "ɚ")
             };
         }
     }
-    let is_vowel = |i: usize| phonemes.get(i).is_some_and(Phoneme::is_vowel);
-    let is_consonant = |i: usize| phonemes.get(i).is_some_and(|p| !p.is_vowel());
+    let is_vowel = |i: usize| phonemes.get(i).is_some_and(Phoneme::is_nucleus);
+    let is_consonant = |i: usize| phonemes.get(i).is_some_and(|p| !p.is_nucleus());
     let mut out = Vec::with_capacity(phonemes.len());
     for (i, p) in phonemes.iter().enumerate() {
         let (inherent, mut minimum) = inherent_and_minimum_ms(p.symbol).unwrap_or(UNLISTED_MS);
@@ -169,10 +198,10 @@ pub fn durations_ms(phonemes: &[Phoneme]) -> Vec<f64> {
         let phrase_final = s == last_syllable;
         let mut percent = 100.0;
         let mut apply = |prcnt1: f64| percent *= prcnt1 / 100.0;
-        let vowel = p.is_vowel();
+        let vowel = p.is_nucleus();
         // Rule 2: the last syllable's vowel and the consonants after it.
-        let after_last_vowel = !phonemes[i + 1..].iter().any(Phoneme::is_vowel)
-            && phonemes[..i].iter().any(Phoneme::is_vowel);
+        let after_last_vowel = !phonemes[i + 1..].iter().any(Phoneme::is_nucleus)
+            && phonemes[..i].iter().any(Phoneme::is_nucleus);
         if phrase_final && (vowel || after_last_vowel) {
             apply(140.0);
         }
@@ -201,7 +230,7 @@ pub fn durations_ms(phonemes: &[Phoneme]) -> Vec<f64> {
         // Rule 9.
         if vowel {
             let context = match phonemes.get(i + 1) {
-                Some(next) if !next.is_vowel() => match manner(next.symbol) {
+                Some(next) if !next.is_nucleus() => match manner(next.symbol) {
                     Manner::VoicedFricative => 160.0,
                     Manner::VoicedPlosive => 120.0,
                     Manner::Nasal => 85.0,

@@ -19,6 +19,8 @@ const NAMES: &[&str] = &[
     "ʊ",
     "ʌ",
     "ə",
+    "ɪ",
+    "ɝ",
     "k_front",
     "k_back",
     "t",
@@ -27,9 +29,14 @@ const NAMES: &[&str] = &[
     "l",
     "p",
     "f",
+    "r",
+    "w",
+    "j",
+    "th",
     "modal",
     "voiceless",
     "h",
+    "glottal_stop",
 ];
 
 const ATOL_S: f32 = 1e-6;
@@ -360,7 +367,7 @@ fn the_front_end_uses_exactly_the_documented_postures() {
     }
     assert_eq!(used.len(), POSTURE_NAMES.len(), "{used:?}");
     assert!(missing_postures(NAMES).is_empty());
-    assert_eq!(missing_postures(&["a", "modal"][..]).len(), 21);
+    assert_eq!(missing_postures(&["a", "modal"][..]).len(), 28);
 }
 
 #[test]
