@@ -55,14 +55,14 @@
 //! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ n̩ over the same span, with
 //!   [`Timing::velum_transition_s`].
 //! - A diphthong (\[aɪ aʊ ɔɪ eɪ oʊ\]) is one vowel: its first posture on the `vowel` tier as
-//!   any vowel, then its second from a quarter of its hold on, reached over 40 % of the hold.
+//!   any vowel, then its second from a fifth of its hold on, reached over 30 % of the hold.
 //! - A glide (\[ɹ w j\], [`Constriction::Glide`]) shares the transitions on either side with
 //!   the vowels, as two vowels do, and keeps what is left of its duration as its hold (the
 //!   shortest hold, 20 ms, between vowels): the tract moves through its constriction rather than
 //!   holding it, and hands it back over the same 50 ms.
-//! - The flap \[ɾ\] is the tip's `t` with no closing lead and Klatt's short duration: a tap of
-//!   about 25 ms. The affricates \[tʃ dʒ\] are one tongue-tip closure (`t`), released after
-//!   [`AFFRICATE_CLOSURE_SHARE`] of the hold into `sh` over [`AFFRICATE_RELEASE_S`]; the
+//! - The flap \[ɾ\] is the tip's `t` with an 8 ms closing lead and its short duration: a tap
+//!   of about 28 ms. The affricates \[tʃ dʒ\] are one tongue-tip closure (`t`), whose commands
+//!   turn to `sh` over [`AFFRICATE_RELEASE_S`] as the closure forms; the
 //!   glottis opens for \[tʃ\] as for a voiceless fricative. The glottal stop \[ʔ\] has no oral
 //!   gesture: its `glottal_stop` glottis gesture closes the folds over its approach and holds
 //!   them shut to its hold's end. \[θ ð\] are the tip's `th`, \[ʒ\] is `sh` voiced, and the
@@ -134,12 +134,15 @@ pub enum Constriction {
     /// and leaves at once: the transitions on either side are shared with the vowels as between
     /// two vowels, and what is left of its duration is its hold, at least the shortest hold.
     Glide(Tier, &'static str),
-    /// A flap (\[ɾ\]): a brief closure of the tongue tip with the posture named, no closing
-    /// lead, held the shortest hold (about 25 ms of closure with the transitions).
+    /// A flap (\[ɾ\]): a brief closure of the tongue tip with the posture named, its hold its
+    /// short duration (about 28 ms of closure).
     Flap(&'static str),
     /// An affricate (\[tʃ dʒ\]): one tongue-tip closure with the posture `closure`, released
-    /// into the fricative `release` on the same tier; the hold is the closure and then the
-    /// frication ([`AFFRICATE_CLOSURE_SHARE`] of it closed).
+    /// into the fricative `release` on the same tier: the closure's commands until the
+    /// closure forms, then the fricative's, which the tip, pressed to the ridge, reaches about
+    /// 100 ms later (measured in the trace of \[atʃa\]: the closure lasts the release's latency
+    /// whenever the fricative's commands start), so that the hold is the closure and then the
+    /// frication.
     Affricate {
         /// The closure's posture.
         closure: &'static str,
@@ -149,9 +152,6 @@ pub enum Constriction {
     /// No oral gesture (\[h\], \[ʔ\]: the glottis alone).
     None,
 }
-
-/// The share of an affricate's hold that is its closure; the rest is its frication.
-pub const AFFRICATE_CLOSURE_SHARE: f64 = 0.2;
 
 /// Transition from an affricate's closure into its fricative, s at tempo 1: a quick release
 /// (the frication's rise; Howell & Rosen 1983, "Production and perception of rise time in the
@@ -762,11 +762,16 @@ fn sounding_share(p: &Phoneme, q: &Phoneme) -> f64 {
 /// lips 17 ms, tongue tip 37 ms, tongue body 57 ms; \[h\] has none.
 fn closing_lead_s(p: &Phoneme) -> f64 {
     match p.kind {
-        // A glide makes no closure; a flap is a quick tap of the tip, not a held closure.
+        // A glide makes no closure. A flap's tap touches the ridge for 28 ms in [aɾa] with an
+        // 8 ms lead (4 and 8 ms, two touches, without).
         Kind::Consonant {
-            constriction: Constriction::Glide(..) | Constriction::Flap(_) | Constriction::None,
+            constriction: Constriction::Glide(..) | Constriction::None,
             ..
         } => 0.0,
+        Kind::Consonant {
+            constriction: Constriction::Flap(_),
+            ..
+        } => 0.008,
         Kind::Consonant {
             constriction: Constriction::Affricate { .. },
             ..
@@ -891,13 +896,13 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             continue;
         };
         let end = starts.get(k + 1).map_or(end_s, |s| s.0);
-        // A diphthong moves to its second posture from a quarter of its hold on, over 40 % of
-        // the hold, so that the plant is there before the hold ends (the steady onset,
+        // A diphthong moves to its second posture from a fifth of its hold on, over 30 % of the
+        // hold, so that the plant is there before the hold ends (the steady onset,
         // transition and offset of Gay 1968, "Effect of speaking rate on diphthong formant
         // movements", JASA 44:1570–1573).
         let glide = (first != last).then(|| {
             let (a, b) = (slots[i].hold_start_s, slots[i].hold_end_s);
-            (a + 0.25 * (b - a), 0.4 * (b - a))
+            (a + 0.2 * (b - a), 0.3 * (b - a))
         });
         let first_end = glide.map_or(end, |g| g.0);
         gestures.push(Planned {
@@ -953,8 +958,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             Constriction::Flap(name) => Some((TongueTip, name)),
             Constriction::Affricate { closure, release } => {
                 // The closure, then the release into the fricative on the same tier.
-                let released =
-                    slot.formed_s + AFFRICATE_CLOSURE_SHARE * (slot.hold_end_s - slot.formed_s);
+                let released = slot.formed_s;
                 gestures.push(Planned {
                     tier: TongueTip,
                     start_s: slot.onset_s,
