@@ -669,3 +669,95 @@ fn tempo_scales_every_time() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The English inventory's new kinds of gestures.
+
+#[test]
+fn new_symbols_are_one_phoneme_each() {
+    assert_eq!(symbols("atʃa"), ["a", "tʃ", "a"]);
+    assert_eq!(symbols("dʒaɪ"), ["dʒ", "aɪ"]);
+    assert_eq!(symbols("bʌtn\u{329}"), ["b", "ʌ", "t", "n\u{329}"]);
+    assert_eq!(symbols("ɹoʊɾɚ"), ["ɹ", "oʊ", "ɾ", "ɚ"]);
+    assert_eq!(symbols("a t ʃ a"), ["a", "t", "ʃ", "a"]);
+}
+
+#[test]
+fn a_diphthong_moves_its_vowel_from_its_first_posture_to_its_second() {
+    let s = score("aɪ", NAMES).unwrap();
+    let v = tier(&s, Tier::Vowel);
+    assert_eq!(v.len(), 2, "{v:?}");
+    assert_eq!((v[0].0.as_str(), v[1].0.as_str()), ("a", "ɪ"));
+    // The second starts within the hold and is reached before it ends.
+    let second = s.gestures(Tier::Vowel)[1];
+    assert!(second.start_s > 0.05 && second.start_s + second.transition_s < v[1].2);
+    // [ɚ] is ɝ's posture.
+    assert_eq!(tier(&score("ɚ", NAMES).unwrap(), Tier::Vowel)[0].0, "ɝ");
+}
+
+#[test]
+fn an_affricate_is_one_closure_released_into_its_fricative() {
+    let s = score("atʃa", NAMES).unwrap();
+    let tip = tier(&s, Tier::TongueTip);
+    assert_eq!(tip.len(), 2, "{tip:?}");
+    assert_eq!((tip[0].0.as_str(), tip[1].0.as_str()), ("t", "sh"));
+    assert!((tip[0].2 - tip[1].1).abs() < ATOL_S, "{tip:?}");
+    // Its glottis opens once, as a fricative's, and is modal for [dʒ].
+    let glottis = tier(&s, Tier::Glottis);
+    assert_eq!(glottis.iter().filter(|g| g.0 == "voiceless").count(), 1);
+    assert!(
+        tier(&score("adʒa", NAMES).unwrap(), Tier::Glottis)
+            .iter()
+            .all(|g| g.0 == "modal")
+    );
+}
+
+#[test]
+fn a_glide_passes_through_its_constriction_and_a_flap_taps() {
+    // [awa]: the tongue-body gesture holds only what is left of its Klatt duration once it
+    // has shared the two 50 ms transitions beside it with the vowels (half each).
+    let s = score("awa", NAMES).unwrap();
+    let g = s.gestures(Tier::TongueBody)[0];
+    assert_eq!(name(g.target), "w");
+    let hold = f64::from(g.end_s - g.start_s - g.transition_s);
+    let want = 1e-3 * klatt("awa")[1] - 0.05;
+    assert!(
+        (hold - want).abs() < 1e-5 && hold < 0.03,
+        "hold {hold}, want {want}"
+    );
+    // [aɾa]: a tip gesture with a hold far shorter than [ada]'s.
+    let hold_of = |text: &str| {
+        let g = score(text, NAMES).unwrap().gestures(Tier::TongueTip)[0];
+        g.end_s - g.start_s - g.transition_s
+    };
+    assert!(
+        hold_of("aɾa") < 0.5 * hold_of("ada"),
+        "{} {}",
+        hold_of("aɾa"),
+        hold_of("ada")
+    );
+}
+
+#[test]
+fn a_glottal_stop_closes_the_glottis_alone() {
+    let s = score("aʔa", NAMES).unwrap();
+    for t in [Tier::Lips, Tier::TongueTip, Tier::TongueBody] {
+        assert!(s.gestures(t).is_empty());
+    }
+    assert!(
+        tier(&s, Tier::Glottis)
+            .iter()
+            .any(|g| g.0 == "glottal_stop")
+    );
+}
+
+#[test]
+fn a_syllabic_consonant_is_its_syllables_nucleus() {
+    // "button" [bʌtn̩]: two syllables, the second carried by [n̩], which takes phrase-final
+    // lengthening as a final vowel does; a plain [n] in its place closes the first syllable.
+    let d = klatt("bʌtn\u{329}");
+    let plain = klatt("bʌtn");
+    assert!(d[3] > 2.0 * plain[3], "{d:?} vs {plain:?}");
+    // [ʌ] is then not in the last syllable: shorter than before a final [n].
+    assert!(d[1] < plain[1], "{d:?} vs {plain:?}");
+}
