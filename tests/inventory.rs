@@ -37,7 +37,8 @@ const RATES: [u32; 2] = [44_100, 16_000];
 
 /// The criteria the synthesizer does not meet yet, as the tests name them.
 const NOT_YET_MET: &[&str] = &[
-    // The fitted `j` reaches F2 1875–1890 Hz on the plant (goal 2100 Hz).
+    // The fitted `j` reaches F2 1941 Hz 25 ms after its commands arrive (2130 Hz at the end of
+    // a 150 ms hold); a glide leaves it at once.
     "[aja] 44100 Hz F2 at least 2000 Hz",
     "[aja] 16000 Hz F2 at least 2000 Hz",
     // The fitted `ɝ` misses its goal on the plant (F1 384 Hz, F3 1817 Hz by the reference).

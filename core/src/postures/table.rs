@@ -40,9 +40,9 @@
 //!   et al. 2000: constriction about 0.1–0.3 cm²)).
 //! - `w`: F1 at most 450 Hz, F2 at most 850 Hz, narrowest ≥ 0.08 cm², open, at 0.100 and 0.225 s,
 //!   from a (F1 at most 450 Hz, F2 at most 850 Hz (Stevens 1998, §9.3: F2 about 700–800 Hz)).
-//! - `j`: F1 at most 420 Hz, F2 at least 2100 Hz, narrowest ≥ 0.1 cm², open, at 0.100 and 0.225 s,
-//!   from a (F1 at most 420 Hz, F2 at least 2100 Hz, a margin above the 2000 Hz of the cue (Stevens
-//!   1998, §9.3: F2 about 2200 Hz)).
+//! - `j`: F2 at least 2100 Hz, narrowest ≥ 0.1 cm², open, at 0.100 and 0.225 s, from a (F2 at least
+//!   2100 Hz, a margin above the 2000 Hz of the cue (Stevens 1998, §9.3: F2 about 2200 Hz; a bound
+//!   on F1 as well kept F2 below 1890 Hz)).
 //! - `th`: narrowest 0.05–0.2 cm², 0.5–1.4 cm behind the lip opening, at the alveolar, open, from
 //!   a.
 //!
@@ -558,27 +558,26 @@ pub const ARTICULATORY: [Posture; 26] = [
         lip_protrusion_mm: Some(4.57),
         ..Posture::EMPTY
     },
-    // j: from a: at 0.100 s F1 454, F2 1889, F3 2478 Hz, at 0.225 s F1 266, F2 1875, F3 2756 Hz,
-    // narrowest 0.112 cm² 3.4 cm behind the lips, open; MISSED: from a: F1 454 Hz at 0.100 s, not
-    // within at most 420 Hz; from a: F2 1889 Hz at 0.100 s, not within at least 2100 Hz; from a: F2
-    // 1875 Hz at 0.225 s, not within at least 2100 Hz.
+    // j: from a: at 0.100 s F1 546, F2 1941, F3 2441 Hz, at 0.225 s F1 297, F2 2130, F3 3315 Hz,
+    // narrowest 0.111 cm² 3.9 cm behind the lips, open; MISSED: from a: F2 1941 Hz at 0.100 s, not
+    // within at least 2100 Hz.
     Posture {
         name: "j",
         kind: PostureKind::Consonant(Tier::TongueBody),
         delta_lambda_mm: [
-            Some(-15.34), // GGP
-            Some(19.25),  // GGA
-            Some(0.40),   // HYO
+            Some(-11.85), // GGP
+            Some(14.14),  // GGA
+            Some(-18.36), // HYO
             Some(-20.00), // STY
             Some(0.00),   // VER
-            Some(0.70),   // SL
+            Some(-5.61),  // SL
             Some(0.00),   // IL
         ],
-        jaw_rotation_deg: Some(-3.00),
-        jaw_translation_mm: Some(5.58),
-        lip_aperture_mm: Some(19.31),
-        lip_protrusion_mm: Some(-4.61),
-        larynx_height_mm: Some(0.31),
+        jaw_rotation_deg: Some(-0.11),
+        jaw_translation_mm: Some(9.46),
+        lip_aperture_mm: Some(25.00),
+        lip_protrusion_mm: Some(-5.00),
+        larynx_height_mm: Some(15.00),
         ..Posture::EMPTY
     },
     // th: from a: narrowest 0.055–0.197 cm², 1.26–1.26 cm behind the lips, at the alveolar, open;

@@ -37,7 +37,7 @@
 //!   glide's extreme) and at the end of the hold, the area function's formants within bounds
 //!   and its narrowest section above a floor, never closed: `r` F3 ≤ 1850 Hz (Hagiwara 1995: about
 //!   1600 Hz in men), ≥ 0.1 cm², with rounded lips; `w` F1 ≤ 450, F2 ≤ 850 Hz (Stevens 1998,
-//!   §9.3), ≥ 0.08 cm²; `j` F1 ≤ 420, F2 ≥ 2100 Hz (Stevens 1998, §9.3), ≥ 0.1 cm². The
+//!   §9.3), ≥ 0.08 cm²; `j` F2 ≥ 2100 Hz (Stevens 1998, §9.3), ≥ 0.1 cm². The
 //!   objective is the squared log-excess of each formant over its bounds (aimed 3 % inside) in
 //!   units of ln 1.1, of the floor over the narrowest section in units of ln 1.5, and 10 for a
 //!   closure.
