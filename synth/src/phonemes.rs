@@ -69,9 +69,13 @@
 //! [`INVENTORY`] lists every phoneme; anything else is refused with its position.
 
 pub mod durations;
+pub mod notation;
+
+pub use notation::{ALIASES, MAX_LENGTH_MARKS, STRESS_MARKS, parse};
 
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
+use notation::shown;
 use tractus_core::score::{
     Breakpoint, Contour, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Target, Tier,
 };
@@ -215,21 +219,6 @@ pub const INVENTORY: [Phoneme; 28] = [
 
 /// The front vowels, beside which \[k\] and \[g\] take `k_front`.
 pub const FRONT_VOWELS: [&str; 4] = ["i", "e", "ɛ", "æ"];
-
-/// ASCII (and variant) spellings: `(spelling, IPA symbol)`.
-pub const ALIASES: [(&str, &str); 10] = [
-    ("sh", "ʃ"),
-    ("ng", "ŋ"),
-    ("ae", "æ"),
-    ("aa", "ɑ"),
-    ("@", "ə"),
-    ("E", "ɛ"),
-    ("O", "ɔ"),
-    ("U", "ʊ"),
-    ("V", "ʌ"),
-    // The IPA letter script g, which IPA keyboards type.
-    ("ɡ", "g"),
-];
 
 /// Every posture name the front end refers to: the vowels, the consonant constrictions and
 /// the glottal settings (kept in the core beside the library). A posture library must have all
@@ -378,147 +367,9 @@ impl Default for Timing {
     }
 }
 
-/// The inventory as a sentence for messages.
-fn inventory_text() -> String {
-    let list = |vowels: bool| {
-        INVENTORY
-            .iter()
-            .filter(|p| p.is_vowel() == vowels)
-            .map(|p| p.symbol)
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let aliases: Vec<String> = ALIASES
-        .iter()
-        .filter(|(a, _)| a.is_ascii())
-        .map(|(a, s)| format!("{a}={s}"))
-        .collect();
-    format!(
-        "the phonemes are: vowels {}; consonants {}; ASCII spellings {}",
-        list(true),
-        list(false),
-        aliases.join(" ")
-    )
-}
-
-fn phoneme(symbol: &str) -> Option<Phoneme> {
-    let symbol = ALIASES
-        .iter()
-        .find(|(a, _)| *a == symbol)
-        .map_or(symbol, |(_, s)| s);
-    INVENTORY.iter().copied().find(|p| p.symbol == symbol)
-}
-
-/// `text` as an error shows it: cut short after 64 characters.
-fn shown(text: &str) -> String {
-    match text.char_indices().nth(64) {
-        Some((i, _)) => format!("{}…", &text[..i]),
-        None => text.to_owned(),
-    }
-}
-
-/// Most length marks counted on one phoneme.
-pub const MAX_LENGTH_MARKS: u8 = 8;
-
 /// Hold of a vowel said on its own (`tractus say a`), s: a sustained vowel, as in a phonetics
 /// lab's recordings of isolated vowels, long enough for a steady formant measurement.
 pub const LONE_VOWEL_HOLD_S: f64 = 0.5;
-
-/// Stress marks: IPA primary `ˈ` and secondary `ˌ`, and ASCII `'`. Each stands before the
-/// syllable it stresses; with any in the text, the syllables without one are unstressed
-/// ([`durations`]).
-pub const STRESS_MARKS: [char; 3] = ['ˈ', 'ˌ', '\''];
-
-/// Appends `p`; a vowel takes the stress mark that waits for it.
-fn push(out: &mut Vec<Phoneme>, mut p: Phoneme, stress_at: &mut Option<usize>) {
-    if p.is_vowel() && stress_at.take().is_some() {
-        p.stress_mark = true;
-    }
-    out.push(p);
-}
-
-/// The phonemes of `text`.
-pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
-    let err = |message: String| Error::Phonemes {
-        text: shown(text),
-        message,
-    };
-    let chars: Vec<char> = text.chars().collect();
-    let mut out: Vec<Phoneme> = Vec::new();
-    // The character of a stress mark that waits for its syllable's vowel.
-    let mut stress_at: Option<usize> = None;
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        if c.is_whitespace() || c == '-' {
-            i += 1;
-            continue;
-        }
-        if STRESS_MARKS.contains(&c) {
-            if let Some(at) = stress_at {
-                return Err(err(format!(
-                    "the stress mark at character {} is followed by another at character {} \
-                     before a vowel",
-                    at + 1,
-                    i + 1
-                )));
-            }
-            stress_at = Some(i);
-            i += 1;
-            continue;
-        }
-        if c == 'ː' || c == ':' {
-            match out.last_mut() {
-                Some(p) if i > 0 && !chars[i - 1].is_whitespace() && chars[i - 1] != '-' => {
-                    p.length = p.length.saturating_add(1).min(MAX_LENGTH_MARKS);
-                }
-                _ => {
-                    return Err(err(format!(
-                        "the length mark `{c}` at character {} follows no phoneme",
-                        i + 1
-                    )));
-                }
-            }
-            i += 1;
-            continue;
-        }
-        if let Some(&next) = chars.get(i + 1) {
-            let pair: String = [c, next].iter().collect();
-            if let Some(p) = phoneme(&pair) {
-                push(&mut out, p, &mut stress_at);
-                i += 2;
-                continue;
-            }
-        }
-        match phoneme(c.encode_utf8(&mut [0; 4])) {
-            Some(p) => push(&mut out, p, &mut stress_at),
-            None => {
-                let lower: String = c.to_lowercase().collect();
-                let hint = if lower != c.to_string() && phoneme(&lower).is_some() {
-                    format!(" (phonemes are lower case: `{lower}`)")
-                } else {
-                    String::new()
-                };
-                return Err(err(format!(
-                    "unknown phoneme `{c}` at character {}{hint}; {}",
-                    i + 1,
-                    inventory_text()
-                )));
-            }
-        }
-        i += 1;
-    }
-    if let Some(at) = stress_at {
-        return Err(err(format!(
-            "the stress mark at character {} is followed by no vowel",
-            at + 1
-        )));
-    }
-    if out.is_empty() {
-        return Err(err(format!("no phonemes to say; {}", inventory_text())));
-    }
-    Ok(out)
-}
 
 /// What a gesture aims at, before posture names are resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
