@@ -71,7 +71,10 @@
 pub mod durations;
 pub mod notation;
 
-pub use notation::{ALIASES, MAX_LENGTH_MARKS, STRESS_MARKS, parse};
+pub use notation::{
+    ALIASES, Boundary, MAX_LENGTH_MARKS, Marks, Notation, Pause, STRESS_MARKS, Tune, parse,
+    parse_in,
+};
 
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
@@ -124,6 +127,9 @@ pub struct Phoneme {
     pub length: u8,
     /// Whether a stress mark (`ˈ`, `ˌ` or `'`) opens its syllable; set on the syllable's vowel.
     pub stress_mark: bool,
+    /// Where it stands among the words, syllables and phrases of the text, and whether its
+    /// stress is primary ([`notation`]).
+    pub marks: Marks,
 }
 
 impl Phoneme {
@@ -139,6 +145,7 @@ const fn vowel(symbol: &'static str) -> Phoneme {
         kind: Kind::Vowel,
         length: 0,
         stress_mark: false,
+        marks: Marks::NONE,
     }
 }
 
@@ -179,6 +186,7 @@ const fn made(
         },
         length: 0,
         stress_mark: false,
+        marks: Marks::NONE,
     }
 }
 

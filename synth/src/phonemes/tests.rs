@@ -113,8 +113,13 @@ fn unknown_phonemes_and_empty_text_are_refused() {
     let Err(Error::Phonemes { message, .. }) = parse("AKA") else {
         panic!("accepted");
     };
+    // Every unknown symbol at once, each with the hint of IPA: an X-SAMPA symbol is named as
+    // such, an upper-case letter otherwise has its lower-case phoneme.
     assert!(
-        message.contains("`A` at character 1 (phonemes are lower case: `a`)"),
+        message.contains(
+            "unknown phonemes `A` at character 1 (X-SAMPA `A` is [ɑ]: give --sampa for \
+             X-SAMPA), `K` at character 2 (phonemes are lower case: `k`), `A` at character 3"
+        ),
         "{message}"
     );
     for empty in ["", "   ", " - "] {
