@@ -70,6 +70,7 @@
 
 pub mod durations;
 pub mod notation;
+pub mod prosody;
 
 pub use notation::{
     ALIASES, Boundary, MAX_LENGTH_MARKS, Marks, Notation, Pause, STRESS_MARKS, Tune, parse,
@@ -79,6 +80,8 @@ pub use notation::{
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
 use notation::shown;
+pub use prosody::{F0_RANGE, LUNG_PRESSURE_PA, Prosody};
+use prosody::{Accent, Phrase};
 use tractus_core::score::{
     Breakpoint, Contour, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Target, Tier,
 };
@@ -241,14 +244,6 @@ pub fn missing_postures<L: PostureNames + ?Sized>(lib: &L) -> Vec<&'static str> 
         .collect()
 }
 
-/// Lung pressure during speech, Pa (VocalTractLab's examples use 800 Pa; Maeda 8 cmH₂O).
-pub const LUNG_PRESSURE_PA: f32 = 800.0;
-/// f0 at the start, Hz.
-pub const F0_START_HZ: f32 = 120.0;
-/// f0 at the middle of the first vowel, Hz.
-pub const F0_PEAK_HZ: f32 = 125.0;
-/// f0 at the end, Hz.
-pub const F0_END_HZ: f32 = 100.0;
 /// Velum opening of a nasal, cm².
 pub const NASAL_PORT_CM2: f32 = 1.0;
 
@@ -498,22 +493,65 @@ fn voice_onset_s(p: &Phoneme) -> f64 {
     }
 }
 
+/// The ranges of `phonemes` spoken as one phrase each: up to each phoneme that ends a phrase.
+fn phrase_ranges(phonemes: &[Phoneme]) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (i, p) in phonemes.iter().enumerate() {
+        if p.marks.boundary.is_some() || i + 1 == phonemes.len() {
+            out.push(start..i + 1);
+            start = i + 1;
+        }
+    }
+    out
+}
+
+/// The pause after `p`, s: none unless it ends a phrase that is not the last.
+fn pause_after_s(p: &Phoneme) -> f64 {
+    match p.marks.boundary.map(|b| b.pause) {
+        Some(notation::Pause::Minor) => prosody::MINOR_PAUSE_S,
+        Some(notation::Pause::Major) => prosody::MAJOR_PAUSE_S,
+        None => 0.0,
+    }
+}
+
 /// The gestures and contours of `phonemes`, and the utterance's end, s.
-fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
+fn plan(
+    phonemes: &[Phoneme],
+    timing: &Timing,
+    voice: &Prosody,
+) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
     let tr = f64::from(timing.transition_s);
     let rest = f64::from(timing.rest_s);
-    let klatt_ms = match timing.holds {
-        Holds::Klatt1979 { .. } => durations::durations_ms(phonemes),
+    let ranges = phrase_ranges(phonemes);
+    // Klatt's rules apply phrase by phrase.
+    let klatt_ms: Vec<f64> = match timing.holds {
+        Holds::Klatt1979 { .. } => ranges
+            .iter()
+            .flat_map(|r| durations::durations_ms(&phonemes[r.clone()]))
+            .collect(),
         Holds::Fixed { .. } => Vec::new(),
     };
     let mut slots = Vec::with_capacity(phonemes.len());
     let mut t = 0.0;
     for (i, p) in phonemes.iter().enumerate() {
-        let hold_start_s = match (i, p.is_vowel()) {
-            (0, true) => rest,
-            (0, false) => rest.max(tr),
+        // A phrase after the first starts after the previous one's sound and its pause.
+        let first = match i.checked_sub(1).map(|j| &phonemes[j]) {
+            None => true,
+            Some(b) if b.marks.boundary.is_some() => {
+                t += if b.is_vowel() { 0.0 } else { tr } + pause_after_s(b);
+                true
+            }
+            Some(_) => false,
+        };
+        let hold_start_s = match (first, p.is_vowel()) {
+            (true, true) => t + rest,
+            (true, false) => t + rest.max(tr),
             _ => t + tr,
         };
+        // The neighbours within the phrase.
+        let before = i.checked_sub(1).map(|j| &phonemes[j]).filter(|_| !first);
+        let after = phonemes.get(i + 1).filter(|_| p.marks.boundary.is_none());
         let hold = match timing.holds {
             Holds::Fixed {
                 vowel_s,
@@ -522,8 +560,6 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             // The phoneme's duration less the parts of its transitions that sound as its own
             // (module doc, "Timeline").
             Holds::Klatt1979 { min_hold_s } => {
-                let before = i.checked_sub(1).map(|j| &phonemes[j]);
-                let after = phonemes.get(i + 1);
                 let own: f64 = [before, after]
                     .into_iter()
                     .flatten()
@@ -546,7 +582,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             hold
         };
         let hold_end_s = hold_start_s + hold * f64::from(1 + u32::from(p.length));
-        let lead = match (timing.holds, i.checked_sub(1).map(|j| &phonemes[j])) {
+        let lead = match (timing.holds, before) {
             (Holds::Klatt1979 { .. }, Some(b)) if !p.is_vowel() && b.is_vowel() => {
                 closing_lead_s(p)
             }
@@ -560,8 +596,9 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         });
         t = hold_end_s;
     }
-    let last_is_consonant = phonemes.last().is_some_and(|p| !p.is_vowel());
-    let end_s = t + if last_is_consonant { tr } else { 0.0 };
+    // Where each phrase's sound ends: its last hold, or a final consonant's release.
+    let sound_end = |i: usize| slots[i].hold_end_s + if phonemes[i].is_vowel() { 0.0 } else { tr };
+    let end_s = sound_end(phonemes.len() - 1);
 
     let mut gestures = Vec::new();
     // Vowels: a continuous tier.
@@ -680,23 +717,50 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             .unwrap_or(std::cmp::Ordering::Equal)
     });
 
-    // Contours.
-    let fall_start = (end_s - f64::from(timing.final_fall_s)).max(rest);
-    let peak_slot = vowels.first().map_or(slots[0], |&i| slots[i]);
-    let peak_s = 0.5 * (peak_slot.hold_start_s + peak_slot.hold_end_s);
-    let contours = vec![
-        (Contour::F0, 0.0, f64::from(F0_START_HZ)),
-        (Contour::F0, peak_s, f64::from(F0_PEAK_HZ)),
-        (Contour::F0, end_s, f64::from(F0_END_HZ)),
-        (Contour::LungPressure, 0.0, 0.0),
-        (Contour::LungPressure, rest, f64::from(LUNG_PRESSURE_PA)),
-        (
-            Contour::LungPressure,
-            fall_start,
-            f64::from(LUNG_PRESSURE_PA),
-        ),
-        (Contour::LungPressure, end_s, 0.0),
-    ];
+    // Contours: the prosody of each phrase.
+    let marked = phonemes.iter().any(|p| p.stress_mark);
+    let phrases: Vec<Phrase> = ranges
+        .iter()
+        .map(|r| {
+            let accented = |i: usize| {
+                let p = &phonemes[i];
+                if marked {
+                    return p.marks.primary;
+                }
+                // Unmarked: the first vowel but [ə] of each word.
+                let word = (r.start..=i)
+                    .rev()
+                    .find(|&j| phonemes[j].marks.word_start)
+                    .unwrap_or(r.start);
+                p.is_vowel()
+                    && p.symbol != "ə"
+                    && !(word..i).any(|j| phonemes[j].is_vowel() && phonemes[j].symbol != "ə")
+            };
+            Phrase {
+                start_s: slots[r.start].onset_s,
+                end_s: sound_end(r.end - 1),
+                tune: phonemes[r.end - 1]
+                    .marks
+                    .boundary
+                    .map_or(notation::Tune::Fall, |b| b.tune),
+                accents: r
+                    .clone()
+                    .filter(|&i| phonemes[i].is_vowel() && accented(i))
+                    .map(|i| Accent {
+                        onset_s: slots[i].onset_s,
+                        hold_start_s: slots[i].hold_start_s,
+                        hold_end_s: slots[i].hold_end_s,
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let contours = prosody::contours(
+        &phrases,
+        voice,
+        rest,
+        f64::from(timing.final_fall_s),
+    );
     // The tempo scales the whole plan.
     let k = f64::from(timing.tempo);
     for g in &mut gestures {
@@ -729,9 +793,27 @@ pub fn score_with<L: PostureNames + ?Sized>(
     timing: &Timing,
     lib: &L,
 ) -> Result<Box<HostScore>> {
+    score_of(&parse(text)?, text, timing, &Prosody::default(), lib)
+}
+
+/// The score of `phonemes` (parsed from `text`, which errors show) with `timing` and the voice
+/// of `prosody`, posture names resolved in `lib`.
+pub fn score_of<L: PostureNames + ?Sized>(
+    phonemes: &[Phoneme],
+    text: &str,
+    timing: &Timing,
+    prosody: &Prosody,
+    lib: &L,
+) -> Result<Box<HostScore>> {
     timing.validate()?;
-    let phonemes = parse(text)?;
-    let (gestures, contours, end_s) = plan(&phonemes, timing);
+    prosody.validate()?;
+    if phonemes.is_empty() {
+        return Err(Error::Phonemes {
+            text: shown(text),
+            message: "no phonemes to say".to_owned(),
+        });
+    }
+    let (gestures, contours, end_s) = plan(phonemes, timing, prosody);
     if end_s > f64::from(MAX_DURATION_S) {
         return Err(Error::Phonemes {
             text: shown(text),
