@@ -48,6 +48,15 @@ pub enum Error {
         /// What is wrong, where (1-based character position) and what would be right.
         message: String,
     },
+    /// English text for the front end (`--text`) that cannot be said: words the dictionary
+    /// lacks, or phonemes the inventory lacks.
+    #[error("text `{text}`: {message}")]
+    Text {
+        /// The text as given (cut short after 64 characters).
+        text: String,
+        /// What is wrong, where (1-based character position) and what would be right.
+        message: String,
+    },
     /// A command-line value is out of range or inconsistent.
     #[error("{0}")]
     Usage(String),
@@ -68,7 +77,7 @@ impl Error {
         match self {
             Error::Internal(_) | Error::Device(_) | Error::Unmet(_) => 1,
             Error::Io { .. } | Error::Parse { .. } | Error::Usage(_) => 2,
-            Error::Score { .. } | Error::Phonemes { .. } => 2,
+            Error::Score { .. } | Error::Phonemes { .. } | Error::Text { .. } => 2,
         }
     }
 

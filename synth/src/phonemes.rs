@@ -71,6 +71,7 @@
 pub mod durations;
 pub mod notation;
 pub mod prosody;
+pub mod text;
 
 pub use notation::{
     ALIASES, Boundary, MAX_LENGTH_MARKS, Marks, Notation, Pause, STRESS_MARKS, Tune, parse,
@@ -80,8 +81,8 @@ pub use notation::{
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
 use notation::shown;
-pub use prosody::{F0_RANGE, LUNG_PRESSURE_PA, Prosody};
 use prosody::{Accent, Phrase};
+pub use prosody::{F0_RANGE, LUNG_PRESSURE_PA, Prosody};
 use tractus_core::score::{
     Breakpoint, Contour, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Target, Tier,
 };
@@ -506,6 +507,17 @@ fn phrase_ranges(phonemes: &[Phoneme]) -> Vec<std::ops::Range<usize>> {
     out
 }
 
+/// Whether `p` is voiced throughout with the tract open enough to carry f0: a vowel, a nasal
+/// or an approximant.
+fn is_sonorant(p: &Phoneme) -> bool {
+    match p.kind {
+        Kind::Vowel => true,
+        Kind::Consonant { nasal, .. } => {
+            nasal || matches!(p.symbol, "l" | "ɹ" | "w" | "j" | "l\u{329}" | "n\u{329}")
+        }
+    }
+}
+
 /// The pause after `p`, s: none unless it ends a phrase that is not the last.
 fn pause_after_s(p: &Phoneme) -> f64 {
     match p.marks.boundary.map(|b| b.pause) {
@@ -736,9 +748,15 @@ fn plan(
                     && p.symbol != "ə"
                     && !(word..i).any(|j| phonemes[j].is_vowel() && phonemes[j].symbol != "ə")
             };
+            let voiced_end_s = r
+                .clone()
+                .rev()
+                .find(|&i| is_sonorant(&phonemes[i]))
+                .map_or(sound_end(r.end - 1), |i| slots[i].hold_end_s);
             Phrase {
                 start_s: slots[r.start].onset_s,
                 end_s: sound_end(r.end - 1),
+                voiced_end_s,
                 tune: phonemes[r.end - 1]
                     .marks
                     .boundary
@@ -755,12 +773,7 @@ fn plan(
             }
         })
         .collect();
-    let contours = prosody::contours(
-        &phrases,
-        voice,
-        rest,
-        f64::from(timing.final_fall_s),
-    );
+    let contours = prosody::contours(&phrases, voice, rest, f64::from(timing.final_fall_s));
     // The tempo scales the whole plan.
     let k = f64::from(timing.tempo);
     for g in &mut gestures {

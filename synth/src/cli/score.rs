@@ -1,6 +1,7 @@
-//! `tractus score PHONEMES`: the gestural score the phoneme front end
-//! ([`crate::phonemes`]) makes of a text, printed in the score-file format
-//! ([`crate::score_file`], `docs/scores.md`), so that
+//! `tractus score PHONEMES [--sampa | --arpabet] [--f0 HZ] [--tempo FACTOR]` or `tractus score
+//! --text "..."`: the gestural score the phoneme front end ([`crate::phonemes`]) makes of
+//! phonemes or English text, every gesture and the f0 and lung-pressure contours, printed in the
+//! score-file format ([`crate::score_file`], `docs/scores.md`), so that
 //!
 //! ```text
 //! tractus score aka > aka.json
@@ -13,7 +14,6 @@
 //! checker, and with `--format` a converter between JSON and TOML.
 
 use crate::error::{Error, Result};
-use crate::phonemes;
 use crate::score_file::{self, Format};
 use clap::{Args as ClapArgs, ValueEnum};
 use std::io::Write;
@@ -45,19 +45,19 @@ pub struct Args {
     /// hyphens optional, e.g. `aka`, `i k a`, `ma-ni-sha`.
     #[arg(
         value_name = "PHONEMES",
-        required_unless_present = "file",
-        conflicts_with = "file"
+        required_unless_present_any = ["file", "text"],
+        conflicts_with_all = ["file", "text"]
     )]
     pub phonemes: Option<String>,
     /// Read, validate and print this score file (.json or .toml) instead.
-    #[arg(long, value_name = "SCORE")]
+    #[arg(long, value_name = "SCORE", conflicts_with = "text")]
     pub file: Option<PathBuf>,
     /// Format to print.
     #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
     pub format: OutputFormat,
-    /// The speaking rate of PHONEMES.
+    /// The notation, text, pitch and speaking rate.
     #[command(flatten)]
-    pub tempo: crate::cli::say::TempoArgs,
+    pub front: crate::cli::say::FrontEndArgs,
 }
 
 /// The posture library that `tractus score` resolves names against: the one the engine
@@ -69,12 +69,14 @@ pub fn library() -> &'static Library {
 /// Runs `tractus score`, printing to `out`.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
     let lib = library();
-    let score = match (&args.file, &args.phonemes) {
-        (Some(path), _) => score_file::read_score(path, lib)?,
-        (None, Some(text)) => phonemes::score_with(text, &args.tempo.timing()?, lib)?,
-        (None, None) => {
-            return Err(Error::Usage("give PHONEMES or --file SCORE".to_owned()));
+    let score = match (&args.file, &args.phonemes, &args.front.text) {
+        (Some(path), _, _) => score_file::read_score(path, lib)?,
+        (None, None, None) => {
+            return Err(Error::Usage(
+                "give PHONEMES, --text TEXT or --file SCORE".to_owned(),
+            ));
         }
+        (None, phonemes, _) => args.front.score(phonemes.as_deref(), lib)?.0,
     };
     let text = score_file::to_text(&*score, args.format.into(), lib)?;
     out.write_all(text.as_bytes())

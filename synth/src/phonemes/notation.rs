@@ -303,7 +303,8 @@ fn symbols_text(notation: Notation) -> String {
     }
 }
 
-fn in_inventory(symbol: &str) -> bool {
+/// Whether the inventory has IPA `symbol`.
+pub(super) fn in_inventory(symbol: &str) -> bool {
     INVENTORY.iter().any(|p| p.symbol == symbol)
 }
 

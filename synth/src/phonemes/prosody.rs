@@ -16,7 +16,9 @@
 //!   [`PEAK_ALIGNMENT`] of the way through the vowel's hold (the late peak of a H\* in
 //!   American English). A text without stress marks accents the first stressed vowel (any but
 //!   \[ə\]) of each word.
-//! - **Tunes.** A declarative phrase (`.`, `‖`, the end of the text) ends H\* L-L%: a fall to
+//! - **Tunes.** The boundary tone is reached at the end of the phrase's last voiced sound (the
+//!   hold of its last vowel or sonorant consonant) and held through a voiceless end, where it
+//!   could not be heard. A declarative phrase (`.`, `‖`, the end of the text) ends H\* L-L%: a fall to
 //!   [`LOW_END`] × the base pitch at its end. A question (`?`, `↗`) ends L\* H-H%: its last
 //!   accent is a L\* (a low of [`VALLEY`] × `b` at the peak's place) and f0 rises from there to
 //!   [`HIGH_END`] × the base pitch at the end. A phrase inside a sentence (`,`, `|`) ends
@@ -87,7 +89,7 @@ impl Prosody {
     /// Checks the base pitch.
     pub fn validate(&self) -> Result<()> {
         let f = self.f0_hz;
-        if f.is_finite() && f >= F0_RANGE[0] && f <= F0_RANGE[1] {
+        if (F0_RANGE[0]..=F0_RANGE[1]).contains(&f) {
             Ok(())
         } else {
             Err(Error::Usage(format!(
@@ -113,6 +115,9 @@ pub(super) struct Phrase {
     pub start_s: f64,
     /// End of its sound (its last phoneme's hold, or a final consonant's release).
     pub end_s: f64,
+    /// End of its last voiced sound (the hold of its last vowel or sonorant), where the
+    /// boundary tone is reached; at most `end_s`.
+    pub voiced_end_s: f64,
     /// Its final tune.
     pub tune: Tune,
     /// Its accented vowels, in time order.
@@ -132,7 +137,7 @@ pub(super) fn contours(
     let mut lung: Vec<(f64, f64)> = Vec::new();
     let p = f64::from(LUNG_PRESSURE_PA);
     for phrase in phrases {
-        let (t0, t1) = (phrase.start_s, phrase.end_s);
+        let (t0, t1) = (phrase.start_s, phrase.voiced_end_s.min(phrase.end_s));
         let span = (t1 - t0).max(1e-6);
         let b = |t: f64| base * (1.0 - (1.0 - DECLINATION) * ((t - t0) / span).clamp(0.0, 1.0));
         let mut targets = vec![(t0, ONSET * b(t0))];
@@ -160,17 +165,24 @@ pub(super) fn contours(
                 targets.push((t1, CONTINUATION_END * b(t1)));
             }
         }
-        // A target at or before the one before it (an accent on the phrase's first phoneme)
-        // replaces it.
+        // f0 stays at the boundary tone through a voiceless end.
+        targets.push((phrase.end_s, targets.last().map_or(base, |t| t.1)));
+        // A target at or before the one before it (an accent on the phrase's first phoneme, a
+        // voiced end) replaces it.
         for (t, v) in targets {
             match f0.last_mut() {
                 Some(last) if t <= last.0 => *last = (last.0, v),
                 _ => f0.push((t, v)),
             }
         }
-        let rise_end = (t0 + rest_s).min(t1);
-        let fall_start = (t1 - final_fall_s).max(rise_end);
-        for point in [(t0, 0.0), (rise_end, p), (fall_start, p), (t1, 0.0)] {
+        let rise_end = (t0 + rest_s).min(phrase.end_s);
+        let fall_start = (phrase.end_s - final_fall_s).max(rise_end);
+        for point in [
+            (t0, 0.0),
+            (rise_end, p),
+            (fall_start, p),
+            (phrase.end_s, 0.0),
+        ] {
             match lung.last_mut() {
                 Some(last) if point.0 <= last.0 => *last = (last.0, point.1),
                 _ => lung.push(point),
@@ -191,6 +203,7 @@ mod tests {
         Phrase {
             start_s: 0.0,
             end_s: 1.0,
+            voiced_end_s: 1.0,
             tune,
             accents: accents
                 .iter()
@@ -214,10 +227,7 @@ mod tests {
     #[test]
     fn accents_peak_in_their_vowels_and_decline() {
         let c = f0(
-            &[phrase(
-                Tune::Fall,
-                &[(0.1, 0.15, 0.25), (0.5, 0.55, 0.65)],
-            )],
+            &[phrase(Tune::Fall, &[(0.1, 0.15, 0.25), (0.5, 0.55, 0.65)])],
             100.0,
         );
         let peaks: Vec<(f64, f64)> = c.iter().copied().filter(|p| p.1 > 115.0).collect();
@@ -241,10 +251,21 @@ mod tests {
     }
 
     #[test]
+    fn the_boundary_tone_is_reached_where_the_voice_ends() {
+        let mut p = phrase(Tune::Rise, &[(0.2, 0.3, 0.6)]);
+        p.voiced_end_s = 0.6;
+        let c = f0(&[p], 100.0);
+        let n = c.len();
+        assert_eq!(c[n - 2], (0.6, 150.0), "{c:?}");
+        assert_eq!(c[n - 1], (1.0, 150.0), "{c:?}");
+    }
+
+    #[test]
     fn each_phrase_has_its_breath() {
         let mut second = phrase(Tune::Fall, &[]);
         second.start_s = 1.5;
         second.end_s = 2.5;
+        second.voiced_end_s = 2.5;
         let all = contours(
             &[phrase(Tune::Continuation, &[]), second],
             &Prosody::default(),
