@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0x63de_269d_998d_3677),
-    ("ani", 8_012, 0x1e80_cf69_e42c_c662),
-    ("aʃa", 10_344, 0x777f_9326_7323_f646),
+    ("aka", 10_219, 0xd666_6a1f_7879_5094),
+    ("ani", 8_012, 0xd448_df6d_b2c8_f0d8),
+    ("aʃa", 10_344, 0xe59b_ba17_91dc_b556),
 ];
 
 #[test]

@@ -54,19 +54,20 @@
 //!   transition. Voiced obstruents (b d g z v) stay `modal`.
 //! - `velum` is closed (0 cm²) throughout, except 1 cm² for m n ŋ over the same span, with
 //!   [`Timing::velum_transition_s`].
-//! - Lung pressure rises from 0 to [`LUNG_PRESSURE_PA`] over the rest, holds, and falls to 0
-//!   over the last [`Timing::final_fall_s`]. f0 starts at [`F0_START_HZ`], rises to
-//!   [`F0_PEAK_HZ`] at the middle of the first vowel's hold and declines to [`F0_END_HZ`] at
-//!   the end (an adult male's declarative declination).
+//! - The f0 and lung-pressure contours are the [`prosody`]'s (after Pierrehumbert 1980): a
+//!   breath group per phrase (the lung pressure rises to [`LUNG_PRESSURE_PA`] over the rest
+//!   and falls to 0 over its last [`Timing::final_fall_s`]), pitch accents on the stressed
+//!   syllables, declination, and the phrase's final fall or rise.
+//! - A phrase break (`|`, `‖`, punctuation in text) ends a phrase where its last phoneme's
+//!   sound ends; after a pause ([`prosody::MINOR_PAUSE_S`] or [`prosody::MAJOR_PAUSE_S`]) the
+//!   next phrase starts as an utterance does, with a rest. Klatt's durations apply phrase by
+//!   phrase (each phrase's last syllable is lengthened).
 //!
 //! ## Text
-//! IPA symbols, with optional spaces or hyphens between them (`aka`, `a k a`, `ma-na`), and
-//! ASCII spellings for the symbols that are hard to type ([`ALIASES`]). Within a word the
-//! two-letter spellings win (`ae` is \[æ\], `ng` is \[ŋ\]); a space or hyphen separates them
-//! (`a e`, `n g`). A length mark `ː` (or `:`) after a phoneme adds a hold (`aː` is held twice
-//! as long, `akːa` has a geminate closure). A stress mark `ˈ` (or `ˌ`, or `'`) before a
-//! syllable stresses it (`həˈlo`, `h@'lo`); without any, every vowel but \[ə\] is stressed.
-//! [`INVENTORY`] lists every phoneme; anything else is refused with its position.
+//! The [`notation`]: IPA (with ASCII spellings, [`ALIASES`]), X-SAMPA or ARPAbet, with stress,
+//! length, syllable, word and phrase marks; or English text, looked up in the CMU Pronouncing
+//! Dictionary ([`text`]). [`INVENTORY`] lists every phoneme; anything else is refused with its
+//! position.
 
 pub mod durations;
 pub mod notation;
@@ -739,14 +740,10 @@ fn plan(
                 if marked {
                     return p.marks.primary;
                 }
-                // Unmarked: the first vowel but [ə] of each word.
-                let word = (r.start..=i)
-                    .rev()
-                    .find(|&j| phonemes[j].marks.word_start)
-                    .unwrap_or(r.start);
+                // Unmarked: the first vowel but [ə] of the phrase.
                 p.is_vowel()
                     && p.symbol != "ə"
-                    && !(word..i).any(|j| phonemes[j].is_vowel() && phonemes[j].symbol != "ə")
+                    && !(r.start..i).any(|j| phonemes[j].is_vowel() && phonemes[j].symbol != "ə")
             };
             let voiced_end_s = r
                 .clone()

@@ -38,8 +38,8 @@
 //! Not applied: rule 1 (pauses between clauses: an utterance here is one phrase) and rule 8
 //! (emphasis: the text has no mark for it).
 //!
-//! What the text tells: the phoneme front end takes its text as one word spoken as one phrase
-//! (spaces and hyphens only separate phonemes). Each vowel is a syllable's nucleus; a single
+//! What the text tells: the phoneme front end gives these rules one phrase at a time (phrase
+//! breaks split the text), each taken as one word (word breaks do not reach them). Each vowel is a syllable's nucleus; a single
 //! consonant between vowels opens the next syllable, of two or more the first closes the
 //! previous one (the others open the next); consonants before the first vowel open the first
 //! syllable, those after the last close the last. A text with stress marks (`ˈ ˌ '`) stresses

@@ -11,7 +11,7 @@
 //! - `ˈ` (or `'`) before a syllable gives it primary stress, `ˌ` secondary. With any stress mark
 //!   in the text, the syllables without one are unstressed; without any, every vowel but \[ə\]
 //!   is stressed ([`super::durations`]). A primary stress carries a pitch accent
-//!   ([`super::prosody`]); in a text without marks the first stressed vowel of each word does.
+//!   ([`super::prosody`]); in a text without marks the first stressed vowel of each phrase does.
 //! - `ː` (or `:`) after a phoneme adds a hold (`aː` is held twice as long, `akːa` a geminate).
 //! - `.` is a syllable break (`ak.sa`), a space a word break.
 //! - `|` is a minor phrase break (a short pause, a continuation rise), `‖` (or `||`) a major one

@@ -15,11 +15,11 @@
 //!   at the start of its vowel's approach ([`VALLEY`] × `b`) and a peak of [`PEAK`] × `b`
 //!   [`PEAK_ALIGNMENT`] of the way through the vowel's hold (the late peak of a H\* in
 //!   American English). A text without stress marks accents the first stressed vowel (any but
-//!   \[ə\]) of each word.
+//!   \[ə\]) of each phrase.
 //! - **Tunes.** The boundary tone is reached at the end of the phrase's last voiced sound (the
 //!   hold of its last vowel or sonorant consonant) and held through a voiceless end, where it
 //!   could not be heard. A declarative phrase (`.`, `‖`, the end of the text) ends H\* L-L%: a fall to
-//!   [`LOW_END`] × the base pitch at its end. A question (`?`, `↗`) ends L\* H-H%: its last
+//!   [`LOW_END`] × `b` at its end (the declined baseline, 90 % of the base pitch). A question (`?`, `↗`) ends L\* H-H%: its last
 //!   accent is a L\* (a low of [`VALLEY`] × `b` at the peak's place) and f0 rises from there to
 //!   [`HIGH_END`] × the base pitch at the end. A phrase inside a sentence (`,`, `|`) ends
 //!   H\* L-H%, the continuation rise: a low of [`VALLEY`] × `b` halfway from the last peak to
@@ -35,8 +35,8 @@
 //!   its short end.
 //!
 //! The multiples are this front end's choice for an adult male voice at a 100 Hz base (an
-//! accent peak about 30 % above the baseline, a final low about 15 % below the base, a
-//! question's end 50 % above it), within the ranges of Pierrehumbert's (1980) f0 tracks.
+//! accent peak about 30 % above the baseline, a final low 10 % below the base, a
+//! question's end 50 % above it), chosen by ear and not fitted to recordings.
 //! Times are s before the tempo, which scales them with the rest of the plan.
 
 use super::notation::Tune;
@@ -52,15 +52,16 @@ pub const F0_RANGE: [f32; 2] = [50.0, 300.0];
 /// The baseline at a phrase's end, relative to its start.
 pub const DECLINATION: f64 = 0.9;
 /// f0 at a phrase's start, relative to the baseline.
-pub const ONSET: f64 = 1.1;
+pub const ONSET: f64 = 1.2;
 /// A H\* accent's peak, relative to the baseline.
-pub const PEAK: f64 = 1.3;
+pub const PEAK: f64 = 1.25;
 /// Where a H\* peak stands in its vowel's hold, as a fraction of the hold.
-pub const PEAK_ALIGNMENT: f64 = 0.6;
+pub const PEAK_ALIGNMENT: f64 = 0.5;
 /// The low before an accent, a L\* and a L- phrase accent, relative to the baseline.
 pub const VALLEY: f64 = 0.95;
-/// The end of L-L%, relative to the base pitch.
-pub const LOW_END: f64 = 0.85;
+/// The end of L-L%, relative to the baseline: the bottom of the range, where the declined
+/// baseline ends.
+pub const LOW_END: f64 = 1.0;
 /// The end of H-H%, relative to the base pitch.
 pub const HIGH_END: f64 = 1.5;
 /// The end of L-H%, relative to the baseline.
@@ -157,7 +158,7 @@ pub(super) fn contours(
             last_peak = Some(peak_s);
         }
         match phrase.tune {
-            Tune::Fall => targets.push((t1, LOW_END * base)),
+            Tune::Fall => targets.push((t1, LOW_END * b(t1))),
             Tune::Rise => targets.push((t1, HIGH_END * base)),
             Tune::Continuation => {
                 let low_s = 0.5 * (last_peak.unwrap_or(t0) + t1);
@@ -230,13 +231,16 @@ mod tests {
             &[phrase(Tune::Fall, &[(0.1, 0.15, 0.25), (0.5, 0.55, 0.65)])],
             100.0,
         );
-        let peaks: Vec<(f64, f64)> = c.iter().copied().filter(|p| p.1 > 115.0).collect();
+        let peaks: Vec<(f64, f64)> = c.iter().skip(1).copied().filter(|p| p.1 > 115.0).collect();
         assert_eq!(peaks.len(), 2, "{c:?}");
-        assert!((peaks[0].0 - 0.21).abs() < 1e-9, "{c:?}");
+        assert!(
+            (peaks[0].0 - (0.15 + PEAK_ALIGNMENT * 0.1)).abs() < 1e-9,
+            "{c:?}"
+        );
         // Declination: the second peak is lower than the first.
         assert!(peaks[1].1 < peaks[0].1, "{c:?}");
-        // The declarative's final fall ends below the base pitch.
-        assert_eq!(c.last().copied(), Some((1.0, 85.0)));
+        // The declarative's final fall ends on the declined baseline.
+        assert_eq!(c.last().copied(), Some((1.0, 90.0)));
     }
 
     #[test]

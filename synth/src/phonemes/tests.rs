@@ -323,19 +323,19 @@ fn contours_rise_hold_and_fall() {
     // f0 (prosody): the phrase's onset, a H* peak late in the first vowel, the declarative's
     // final fall below the base pitch.
     let f0 = s.breakpoints(Contour::F0);
-    assert_eq!(f0.first().map(|b| b.value), Some(110.0));
-    assert_eq!(f0.last().map(|b| (b.t_s, b.value)), Some((end, 85.0)));
+    assert_eq!(f0.first().map(|b| b.value), Some(120.0));
+    assert_eq!(f0.last().map(|b| (b.t_s, b.value)), Some((end, 90.0)));
     let peak = f0
         .iter()
         .max_by(|a, b| a.value.total_cmp(&b.value))
         .unwrap();
     assert!(peak.value > 120.0 && peak.value <= 130.0, "{peak:?}");
     assert!(
-        (peak.t_s - (REST + 0.6 * VOWEL_HOLD)).abs() < ATOL_S,
+        (peak.t_s - (REST + prosody::PEAK_ALIGNMENT as f32 * VOWEL_HOLD)).abs() < ATOL_S,
         "{peak:?}"
     );
     for bp in f0 {
-        assert!((85.0..=130.0).contains(&bp.value));
+        assert!((90.0..=130.0).contains(&bp.value));
     }
 }
 
