@@ -4,8 +4,10 @@
 //! [`Notation::Arpabet`] does, and punctuation made into phrase breaks.
 //!
 //! The dictionary (`synth/data/cmudict.dict`, 135 010 entries, and its BSD-style licence beside
-//! it) is built into the binary with `include_str!` and parsed the first time a text is looked
-//! up; nothing is downloaded or read from disk at run time.
+//! it) is built into the binary with `include_str!`; a text's words are found in one pass over
+//! it and their lines read by the crate's parser ([`cmudict_fast::Rule`]), which takes about
+//! 20 ms where parsing the whole dictionary into `cmudict_fast::Cmudict` takes half a second.
+//! Nothing is downloaded or read from disk at run time.
 //!
 //! - A word is a run of letters, digits and apostrophes (`don't`, `o'clock`), looked up in lower
 //!   case; a hyphenated word is looked up whole, and else part by part. A word with several
@@ -22,19 +24,52 @@
 use super::Phoneme;
 use super::notation::{ArpabetStress, Notation, arpabet_ipa, in_inventory, parse_in, shown};
 use crate::error::{Error, Result};
-use cmudict_fast::Cmudict;
+use cmudict_fast::Rule;
+use std::collections::{HashMap, HashSet};
 use std::str::FromStr;
-use std::sync::OnceLock;
 
 /// The CMU Pronouncing Dictionary's text.
 const CMUDICT: &str = include_str!("../../data/cmudict.dict");
 
-/// The dictionary, parsed on first use.
-fn dictionary() -> Result<&'static Cmudict> {
-    static DICT: OnceLock<std::result::Result<Cmudict, String>> = OnceLock::new();
-    DICT.get_or_init(|| Cmudict::from_str(CMUDICT).map_err(|e| e.to_string()))
-        .as_ref()
-        .map_err(|e| Error::Internal(format!("the built-in CMU Pronouncing Dictionary: {e}")))
+/// The first pronunciation in the dictionary of each of `words` (lower case) that it has, in
+/// ARPAbet: one pass over its lines, each line of a wanted word read by `cmudict-fast`'s
+/// parser (the dictionary lists a word's other pronunciations after it, as `word(2)`).
+fn lookup(words: &HashSet<String>) -> Result<HashMap<String, String>> {
+    let mut found = HashMap::new();
+    for (n, line) in CMUDICT.lines().enumerate() {
+        if line.starts_with(";;") {
+            continue;
+        }
+        let label = line.split(' ').next().unwrap_or("");
+        let word = label.split_once('(').map_or(label, |(w, _)| w);
+        if !words.contains(word) || found.contains_key(word) {
+            continue;
+        }
+        // A `#` starts a comment (`d'artagnan D AH0 R T AE1 NG Y AH0 N # foreign french`).
+        let entry = line.split('#').next().unwrap_or("");
+        let rule = Rule::from_str(entry).map_err(|e| {
+            Error::Internal(format!(
+                "the built-in CMU Pronouncing Dictionary, line {}: {e}",
+                n + 1
+            ))
+        })?;
+        let arpabet: Vec<String> = rule.pronunciation().iter().map(|s| s.to_string()).collect();
+        found.insert(word.to_owned(), arpabet.join(" "));
+    }
+    Ok(found)
+}
+
+/// The forms of `word` to look up: itself in lower case (with a typographic apostrophe as
+/// `'`), and its hyphenated parts.
+fn forms(word: &str) -> Vec<String> {
+    let w = word.to_lowercase().replace('’', "'");
+    let mut out: Vec<String> = w
+        .split('-')
+        .filter(|p| !p.is_empty())
+        .map(str::to_owned)
+        .collect();
+    out.push(w);
+    out
 }
 
 /// A piece of a text: a word, or a phrase break, with its 0-based character position.
@@ -88,37 +123,39 @@ fn pieces(text: &str) -> Vec<Piece<'_>> {
     out
 }
 
-/// The ARPAbet of `word` in `dict`: the whole word, or else each of its hyphenated parts.
-fn pronounce(dict: &Cmudict, word: &str) -> Option<String> {
-    let lookup = |w: &str| {
-        let w = w.to_lowercase().replace('’', "'");
-        dict.get(&w).and_then(|rules| rules.first()).map(|rule| {
-            rule.pronunciation()
-                .iter()
-                .map(|s| s.to_string())
-                .collect::<Vec<_>>()
-                .join(" ")
-        })
-    };
-    lookup(word).or_else(|| {
-        let parts: Option<Vec<String>> = word
-            .split('-')
-            .filter(|p| !p.is_empty())
-            .map(lookup)
-            .collect();
+/// The ARPAbet of `word` in `dict` (as [`lookup`] gives it): the whole word, or else each of
+/// its hyphenated parts.
+fn pronounce(dict: &HashMap<String, String>, word: &str) -> Option<String> {
+    let mut forms = forms(word);
+    let whole = forms.pop()?;
+    dict.get(&whole).cloned().or_else(|| {
+        let parts: Option<Vec<String>> = forms.iter().map(|p| dict.get(p).cloned()).collect();
         parts.map(|p| p.join(" # "))
     })
+}
+
+/// The dictionary's entries for the words of `pieces`.
+fn dictionary_of(pieces: &[Piece<'_>]) -> Result<HashMap<String, String>> {
+    let words: HashSet<String> = pieces
+        .iter()
+        .flat_map(|p| match p {
+            Piece::Word(w, _) => forms(w),
+            Piece::Break(_) => Vec::new(),
+        })
+        .collect();
+    lookup(&words)
 }
 
 /// The ARPAbet of English `text`, words separated by `#`, or an error naming every word the
 /// dictionary does not have.
 pub fn arpabet(text: &str) -> Result<String> {
-    let dict = dictionary()?;
+    let pieces = pieces(text);
+    let dict = dictionary_of(&pieces)?;
     let mut out: Vec<String> = Vec::new();
     let mut unknown = Vec::new();
-    for piece in pieces(text) {
+    for piece in pieces {
         match piece {
-            Piece::Word(w, at) => match pronounce(dict, w) {
+            Piece::Word(w, at) => match pronounce(&dict, w) {
                 Some(a) => {
                     if matches!(out.last(), Some(s) if s != "," && s != "." && s != "?") {
                         out.push("#".to_owned());
@@ -177,11 +214,12 @@ pub fn parse_text(text: &str) -> Result<Vec<Phoneme>> {
         return parse_in(&all, Notation::Arpabet);
     }
     // Name the words whose phonemes the inventory lacks.
-    let dict = dictionary()?;
+    let pieces = pieces(text);
+    let dict = dictionary_of(&pieces)?;
     let mut words = Vec::new();
-    for piece in pieces(text) {
+    for piece in pieces {
         if let Piece::Word(w, at) = piece
-            && let Some(a) = pronounce(dict, w)
+            && let Some(a) = pronounce(&dict, w)
         {
             let missing = lacking(&a);
             if !missing.is_empty() {
@@ -242,6 +280,26 @@ mod tests {
         );
         assert_eq!(arpabet("ad-hoc").unwrap(), "AE1 D HH AA1 K");
         assert_eq!(arpabet("mask-cat").unwrap(), "M AE1 S K # K AE1 T");
+    }
+
+    #[test]
+    fn the_whole_dictionary_reads_and_agrees_with_the_crates_own_reading() {
+        let dict = cmudict_fast::Cmudict::from_str(CMUDICT).unwrap();
+        let words: HashSet<String> = ["hello", "world", "d'artagnan", "canoe", "the"]
+            .map(String::from)
+            .into();
+        let found = lookup(&words).unwrap();
+        assert_eq!(found.len(), words.len());
+        for w in &words {
+            let first = dict.get(w).unwrap()[0]
+                .pronunciation()
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(" ");
+            assert_eq!(found[w], first, "{w}");
+        }
+        assert_eq!(found["hello"], "HH AH0 L OW1");
     }
 
     #[test]
