@@ -126,6 +126,25 @@ fn unknown_words_are_named_in_one_error_and_nothing_is_written() {
 }
 
 #[test]
+fn the_score_of_a_text_renders_as_the_text_is_said() {
+    let dir = scratch_dir("text-render");
+    let args = [
+        "--text",
+        "Bad cat, sad man?",
+        "--f0",
+        "120",
+        "--tempo",
+        "1.2",
+    ];
+    let score = dir.join("s.json");
+    std::fs::write(&score, ok(&[&["score"][..], &args].concat())).unwrap();
+    let (a, b) = (dir.join("a.wav"), dir.join("b.wav"));
+    ok(&[&["say"][..], &args, &["-o", a.to_str().unwrap()]].concat());
+    ok(&["render", score.to_str().unwrap(), "-o", b.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
+
+#[test]
 fn the_base_pitch_is_set_and_checked() {
     let low = f0(&json(&["score", "--text", "bad mask", "--f0", "80"]));
     let high = f0(&json(&["score", "--text", "bad mask", "--f0", "160"]));
