@@ -163,7 +163,10 @@ pub const SAMPA: [(&str, &str); 28] = [
 ];
 
 /// The letters X-SAMPA and IPA write alike.
-const SAMPA_AS_IS: &str = "pbmfvtdnszlkghieaouwj";
+const SAMPA_AS_IS: [&str; 21] = [
+    "p", "b", "m", "f", "v", "t", "d", "n", "s", "z", "l", "k", "g", "h", "i", "e", "a", "o", "u",
+    "w", "j",
+];
 
 /// ARPAbet (CMU Pronouncing Dictionary) symbols: `(ARPAbet, IPA, IPA when unstressed)`. Only
 /// `AH` and `ER` change with stress: `AH0` is \[ə\], `ER0` \[ɚ\].
@@ -280,9 +283,9 @@ fn symbols_text(notation: Notation) -> String {
             format!(
                 "X-SAMPA is case-sensitive; it writes {} as IPA does, and {}",
                 SAMPA_AS_IS
-                    .chars()
-                    .filter(|c| in_inventory(c.encode_utf8(&mut [0; 4])))
-                    .map(String::from)
+                    .iter()
+                    .copied()
+                    .filter(|s| in_inventory(s))
                     .collect::<Vec<_>>()
                     .join(" "),
                 known.join(" ")
@@ -521,11 +524,10 @@ fn ipa_spellings() -> impl Iterator<Item = (&'static str, &'static str)> {
 
 /// The X-SAMPA spellings: [`SAMPA`] and the letters written as in IPA.
 fn sampa_spellings() -> impl Iterator<Item = (&'static str, &'static str)> {
-    const AS_IS: [&str; 21] = [
-        "p", "b", "m", "f", "v", "t", "d", "n", "s", "z", "l", "k", "g", "h", "i", "e", "a", "o",
-        "u", "w", "j",
-    ];
-    SAMPA.iter().copied().chain(AS_IS.iter().map(|&s| (s, s)))
+    SAMPA
+        .iter()
+        .copied()
+        .chain(SAMPA_AS_IS.iter().map(|&s| (s, s)))
 }
 
 /// The phonemes of IPA `text` (module doc).
