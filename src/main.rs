@@ -28,11 +28,13 @@ enum Command {
     Posture(cli::posture::Args),
     /// A sustained vowel from an area function, by the time-domain model, as a WAV file.
     Vowel(cli::vowel::Args),
-    /// Speech from phonemes (`aka`, `i k a`, `aʃa`): the front end's score, rendered.
+    /// Speech from phonemes (`aka`, `i k a`, `aʃa`; IPA, X-SAMPA or ARPAbet) or English text
+    /// (`--text`): the front end's score, rendered.
     Say(cli::say::Args),
     /// Speech from a gestural score file (JSON or TOML).
     Render(cli::render::Args),
-    /// The gestural score of a phoneme text (or a checked score file), as JSON or TOML.
+    /// The gestural score of phonemes or English text (or a checked score file), as JSON or
+    /// TOML.
     Score(cli::score::Args),
     /// Speech from a score file or phonemes through the sound card, synthesized as it plays
     /// (needs the `audio` feature).
