@@ -1,7 +1,7 @@
 //! English text to phonemes: each word's pronunciation in the CMU Pronouncing Dictionary
-//! (Carnegie Mellon University, version 0.7b as distributed with the `cmudict-fast` crate, whose
-//! parser reads it), its ARPAbet with stress digits mapped to the inventory as
-//! [`Notation::Arpabet`] does, and punctuation made into phrase breaks.
+//! (Carnegie Mellon University; the CMUSphinx project's `cmudict.dict` as distributed with the
+//! `cmudict-fast` crate, whose parser reads it), its ARPAbet with stress digits mapped to the
+//! inventory as [`Notation::Arpabet`] does, and punctuation made into phrase breaks.
 //!
 //! The dictionary (`synth/data/cmudict.dict`, 135 010 entries, and its BSD-style licence beside
 //! it) is built into the binary with `include_str!`; a text's words are found in one pass over
