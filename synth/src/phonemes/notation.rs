@@ -552,7 +552,10 @@ fn parse_letters(text: &str, notation: Notation) -> Result<Vec<Phoneme>> {
     while i < chars.len() {
         let c = chars[i];
         let next = chars.get(i + 1).copied();
-        let attached = i > 0 && !chars[i - 1].is_whitespace() && chars[i - 1] != '-';
+        // A length mark must follow its phoneme directly, not a separator or a break.
+        let attached = i > 0
+            && !chars[i - 1].is_whitespace()
+            && !matches!(chars[i - 1], '-' | '.' | '|' | '‖');
         let mark: Option<usize> = match (c, next) {
             (c, _) if c.is_whitespace() => {
                 b.word_break();
@@ -908,6 +911,10 @@ mod tests {
         assert_eq!(syllables, [true, false, true, false, true, false]);
         for (text, needle) in [
             ("| ma", "follows no phoneme"),
+            (
+                "ma |ː",
+                "the length mark `ː` at character 5 follows no phoneme",
+            ),
             ("ma | | na", "follows another break"),
         ] {
             let m = message(text, Notation::Ipa);
