@@ -67,24 +67,36 @@
 //!   gesture: its `glottal_stop` glottis gesture closes the folds over its approach and holds
 //!   them shut to its hold's end. \[θ ð\] are the tip's `th`, \[ʒ\] is `sh` voiced, and the
 //!   syllabic \[n̩ l̩\] are \[n\] and \[l\] as their syllable's nucleus ([`durations`]).
-//! - Lung pressure rises from 0 to [`LUNG_PRESSURE_PA`] over the rest, holds, and falls to 0
-//!   over the last [`Timing::final_fall_s`]. f0 starts at [`F0_START_HZ`], rises to
-//!   [`F0_PEAK_HZ`] at the middle of the first vowel's hold and declines to [`F0_END_HZ`] at
-//!   the end (an adult male's declarative declination).
+//! - The f0 and lung-pressure contours are the [`prosody`]'s (after Pierrehumbert 1980): a
+//!   breath group per phrase (the lung pressure rises to [`LUNG_PRESSURE_PA`] over the rest
+//!   and falls to 0 over its last [`Timing::final_fall_s`]), pitch accents on the stressed
+//!   syllables, declination, and the phrase's final fall or rise.
+//! - A phrase break (`|`, `‖`, punctuation in text) ends a phrase where its last phoneme's
+//!   sound ends; after a pause ([`prosody::MINOR_PAUSE_S`] or [`prosody::MAJOR_PAUSE_S`]) the
+//!   next phrase starts as an utterance does, with a rest. Klatt's durations apply phrase by
+//!   phrase (each phrase's last syllable is lengthened).
 //!
 //! ## Text
-//! IPA symbols, with optional spaces or hyphens between them (`aka`, `a k a`, `ma-na`), and
-//! ASCII spellings for the symbols that are hard to type ([`ALIASES`]). Within a word the
-//! two-letter spellings win (`ae` is \[æ\], `ng` is \[ŋ\]); a space or hyphen separates them
-//! (`a e`, `n g`). A length mark `ː` (or `:`) after a phoneme adds a hold (`aː` is held twice
-//! as long, `akːa` has a geminate closure). A stress mark `ˈ` (or `ˌ`, or `'`) before a
-//! syllable stresses it (`həˈlo`, `h@'lo`); without any, every vowel but \[ə\] is stressed.
-//! [`INVENTORY`] lists every phoneme; anything else is refused with its position.
+//! The [`notation`]: IPA (with ASCII spellings, [`ALIASES`]), X-SAMPA or ARPAbet, with stress,
+//! length, syllable, word and phrase marks; or English text, looked up in the CMU Pronouncing
+//! Dictionary ([`text`]). [`INVENTORY`] lists every phoneme; anything else is refused with its
+//! position.
 
 pub mod durations;
+pub mod notation;
+pub mod prosody;
+pub mod text;
+
+pub use notation::{
+    ALIASES, Boundary, MAX_LENGTH_MARKS, Marks, Notation, Pause, STRESS_MARKS, Tune, parse,
+    parse_in,
+};
 
 use crate::error::{Error, Result};
 use crate::score_file::{HostScore, new_host_score};
+use notation::shown;
+use prosody::{Accent, Phrase};
+pub use prosody::{F0_RANGE, LUNG_PRESSURE_PA, Prosody};
 use tractus_core::score::{
     Breakpoint, Contour, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Target, Tier,
 };
@@ -171,6 +183,9 @@ pub struct Phoneme {
     pub length: u8,
     /// Whether a stress mark (`ˈ`, `ˌ` or `'`) opens its syllable; set on the syllable's vowel.
     pub stress_mark: bool,
+    /// Where it stands among the words, syllables and phrases of the text, and whether its
+    /// stress is primary ([`notation`]).
+    pub marks: Marks,
 }
 
 impl Phoneme {
@@ -219,6 +234,7 @@ const fn vowel(symbol: &'static str) -> Phoneme {
         kind: Kind::Vowel,
         length: 0,
         stress_mark: false,
+        marks: Marks::NONE,
     }
 }
 
@@ -292,6 +308,7 @@ const fn made(
         },
         length: 0,
         stress_mark: false,
+        marks: Marks::NONE,
     }
 }
 
@@ -373,21 +390,6 @@ pub const INVENTORY: [Phoneme; 48] = [
 /// The front vowels (postures), beside which \[k\] and \[g\] take `k_front`.
 pub const FRONT_VOWELS: [&str; 5] = ["i", "e", "ɛ", "æ", "ɪ"];
 
-/// ASCII (and variant) spellings: `(spelling, IPA symbol)`.
-pub const ALIASES: [(&str, &str); 10] = [
-    ("sh", "ʃ"),
-    ("ng", "ŋ"),
-    ("ae", "æ"),
-    ("aa", "ɑ"),
-    ("@", "ə"),
-    ("E", "ɛ"),
-    ("O", "ɔ"),
-    ("U", "ʊ"),
-    ("V", "ʌ"),
-    // The IPA letter script g, which IPA keyboards type.
-    ("ɡ", "g"),
-];
-
 /// Every posture name the front end refers to: the vowels, the consonant constrictions and
 /// the glottal settings (kept in the core beside the library). A posture library must have all
 /// of them (see [`missing_postures`]).
@@ -401,14 +403,6 @@ pub fn missing_postures<L: PostureNames + ?Sized>(lib: &L) -> Vec<&'static str> 
         .collect()
 }
 
-/// Lung pressure during speech, Pa (VocalTractLab's examples use 800 Pa; Maeda 8 cmH₂O).
-pub const LUNG_PRESSURE_PA: f32 = 800.0;
-/// f0 at the start, Hz.
-pub const F0_START_HZ: f32 = 120.0;
-/// f0 at the middle of the first vowel, Hz.
-pub const F0_PEAK_HZ: f32 = 125.0;
-/// f0 at the end, Hz.
-pub const F0_END_HZ: f32 = 100.0;
 /// Velum opening of a nasal, cm².
 pub const NASAL_PORT_CM2: f32 = 1.0;
 
@@ -535,147 +529,9 @@ impl Default for Timing {
     }
 }
 
-/// The inventory as a sentence for messages.
-fn inventory_text() -> String {
-    let list = |vowels: bool| {
-        INVENTORY
-            .iter()
-            .filter(|p| p.is_vowel() == vowels)
-            .map(|p| p.symbol)
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let aliases: Vec<String> = ALIASES
-        .iter()
-        .filter(|(a, _)| a.is_ascii())
-        .map(|(a, s)| format!("{a}={s}"))
-        .collect();
-    format!(
-        "the phonemes are: vowels {}; consonants {}; ASCII spellings {}",
-        list(true),
-        list(false),
-        aliases.join(" ")
-    )
-}
-
-fn phoneme(symbol: &str) -> Option<Phoneme> {
-    let symbol = ALIASES
-        .iter()
-        .find(|(a, _)| *a == symbol)
-        .map_or(symbol, |(_, s)| s);
-    INVENTORY.iter().copied().find(|p| p.symbol == symbol)
-}
-
-/// `text` as an error shows it: cut short after 64 characters.
-fn shown(text: &str) -> String {
-    match text.char_indices().nth(64) {
-        Some((i, _)) => format!("{}…", &text[..i]),
-        None => text.to_owned(),
-    }
-}
-
-/// Most length marks counted on one phoneme.
-pub const MAX_LENGTH_MARKS: u8 = 8;
-
 /// Hold of a vowel said on its own (`tractus say a`), s: a sustained vowel, as in a phonetics
 /// lab's recordings of isolated vowels, long enough for a steady formant measurement.
 pub const LONE_VOWEL_HOLD_S: f64 = 0.5;
-
-/// Stress marks: IPA primary `ˈ` and secondary `ˌ`, and ASCII `'`. Each stands before the
-/// syllable it stresses; with any in the text, the syllables without one are unstressed
-/// ([`durations`]).
-pub const STRESS_MARKS: [char; 3] = ['ˈ', 'ˌ', '\''];
-
-/// Appends `p`; a vowel takes the stress mark that waits for it.
-fn push(out: &mut Vec<Phoneme>, mut p: Phoneme, stress_at: &mut Option<usize>) {
-    if p.is_vowel() && stress_at.take().is_some() {
-        p.stress_mark = true;
-    }
-    out.push(p);
-}
-
-/// The phonemes of `text`.
-pub fn parse(text: &str) -> Result<Vec<Phoneme>> {
-    let err = |message: String| Error::Phonemes {
-        text: shown(text),
-        message,
-    };
-    let chars: Vec<char> = text.chars().collect();
-    let mut out: Vec<Phoneme> = Vec::new();
-    // The character of a stress mark that waits for its syllable's vowel.
-    let mut stress_at: Option<usize> = None;
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        if c.is_whitespace() || c == '-' {
-            i += 1;
-            continue;
-        }
-        if STRESS_MARKS.contains(&c) {
-            if let Some(at) = stress_at {
-                return Err(err(format!(
-                    "the stress mark at character {} is followed by another at character {} \
-                     before a vowel",
-                    at + 1,
-                    i + 1
-                )));
-            }
-            stress_at = Some(i);
-            i += 1;
-            continue;
-        }
-        if c == 'ː' || c == ':' {
-            match out.last_mut() {
-                Some(p) if i > 0 && !chars[i - 1].is_whitespace() && chars[i - 1] != '-' => {
-                    p.length = p.length.saturating_add(1).min(MAX_LENGTH_MARKS);
-                }
-                _ => {
-                    return Err(err(format!(
-                        "the length mark `{c}` at character {} follows no phoneme",
-                        i + 1
-                    )));
-                }
-            }
-            i += 1;
-            continue;
-        }
-        if let Some(&next) = chars.get(i + 1) {
-            let pair: String = [c, next].iter().collect();
-            if let Some(p) = phoneme(&pair) {
-                push(&mut out, p, &mut stress_at);
-                i += 2;
-                continue;
-            }
-        }
-        match phoneme(c.encode_utf8(&mut [0; 4])) {
-            Some(p) => push(&mut out, p, &mut stress_at),
-            None => {
-                let lower: String = c.to_lowercase().collect();
-                let hint = if lower != c.to_string() && phoneme(&lower).is_some() {
-                    format!(" (phonemes are lower case: `{lower}`)")
-                } else {
-                    String::new()
-                };
-                return Err(err(format!(
-                    "unknown phoneme `{c}` at character {}{hint}; {}",
-                    i + 1,
-                    inventory_text()
-                )));
-            }
-        }
-        i += 1;
-    }
-    if let Some(at) = stress_at {
-        return Err(err(format!(
-            "the stress mark at character {} is followed by no vowel",
-            at + 1
-        )));
-    }
-    if out.is_empty() {
-        return Err(err(format!("no phonemes to say; {}", inventory_text())));
-    }
-    Ok(out)
-}
 
 /// What a gesture aims at, before posture names are resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -812,22 +668,76 @@ fn voice_onset_s(p: &Phoneme) -> f64 {
     }
 }
 
+/// The ranges of `phonemes` spoken as one phrase each: up to each phoneme that ends a phrase.
+fn phrase_ranges(phonemes: &[Phoneme]) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (i, p) in phonemes.iter().enumerate() {
+        if p.marks.boundary.is_some() || i + 1 == phonemes.len() {
+            out.push(start..i + 1);
+            start = i + 1;
+        }
+    }
+    out
+}
+
+/// Whether `p` is voiced throughout with the tract open enough to carry f0: a vowel, a nasal
+/// or an approximant.
+fn is_sonorant(p: &Phoneme) -> bool {
+    match p.kind {
+        Kind::Vowel => true,
+        Kind::Consonant { nasal, .. } => {
+            nasal || matches!(p.symbol, "l" | "ɹ" | "w" | "j" | "l\u{329}" | "n\u{329}")
+        }
+    }
+}
+
+/// The pause after `p`, s: none unless it ends a phrase that is not the last.
+fn pause_after_s(p: &Phoneme) -> f64 {
+    match p.marks.boundary.map(|b| b.pause) {
+        Some(notation::Pause::Minor) => prosody::MINOR_PAUSE_S,
+        Some(notation::Pause::Major) => prosody::MAJOR_PAUSE_S,
+        None => 0.0,
+    }
+}
+
 /// The gestures and contours of `phonemes`, and the utterance's end, s.
-fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
+fn plan(
+    phonemes: &[Phoneme],
+    timing: &Timing,
+    voice: &Prosody,
+) -> (Vec<Planned>, Vec<(Contour, f64, f64)>, f64) {
     let tr = f64::from(timing.transition_s);
     let rest = f64::from(timing.rest_s);
-    let klatt_ms = match timing.holds {
-        Holds::Klatt1979 { .. } => durations::durations_ms(phonemes),
+    let ranges = phrase_ranges(phonemes);
+    // Klatt's rules apply phrase by phrase.
+    let klatt_ms: Vec<f64> = match timing.holds {
+        Holds::Klatt1979 { .. } => ranges
+            .iter()
+            .flat_map(|r| durations::durations_ms(&phonemes[r.clone()]))
+            .collect(),
         Holds::Fixed { .. } => Vec::new(),
     };
     let mut slots = Vec::with_capacity(phonemes.len());
     let mut t = 0.0;
     for (i, p) in phonemes.iter().enumerate() {
-        let hold_start_s = match (i, p.is_vowel()) {
-            (0, true) => rest,
-            (0, false) => rest.max(tr),
+        // A phrase after the first starts after the previous one's sound and its pause.
+        let first = match i.checked_sub(1).map(|j| &phonemes[j]) {
+            None => true,
+            Some(b) if b.marks.boundary.is_some() => {
+                t += if b.is_vowel() { 0.0 } else { tr } + pause_after_s(b);
+                true
+            }
+            Some(_) => false,
+        };
+        let hold_start_s = match (first, p.is_vowel()) {
+            (true, true) => t + rest,
+            (true, false) => t + rest.max(tr),
             _ => t + tr,
         };
+        // The neighbours within the phrase.
+        let before = i.checked_sub(1).map(|j| &phonemes[j]).filter(|_| !first);
+        let after = phonemes.get(i + 1).filter(|_| p.marks.boundary.is_none());
         let hold = match timing.holds {
             Holds::Fixed {
                 vowel_s,
@@ -836,8 +746,6 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             // The phoneme's duration less the parts of its transitions that sound as its own
             // (module doc, "Timeline").
             Holds::Klatt1979 { min_hold_s } => {
-                let before = i.checked_sub(1).map(|j| &phonemes[j]);
-                let after = phonemes.get(i + 1);
                 let own: f64 = [before, after]
                     .into_iter()
                     .flatten()
@@ -860,7 +768,7 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             hold
         };
         let hold_end_s = hold_start_s + hold * f64::from(1 + u32::from(p.length));
-        let lead = match (timing.holds, i.checked_sub(1).map(|j| &phonemes[j])) {
+        let lead = match (timing.holds, before) {
             (Holds::Klatt1979 { .. }, Some(b)) if !p.is_vowel() && b.is_vowel() => {
                 closing_lead_s(p)
             }
@@ -874,8 +782,9 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
         });
         t = hold_end_s;
     }
-    let last_is_consonant = phonemes.last().is_some_and(|p| !p.is_vowel());
-    let end_s = t + if last_is_consonant { tr } else { 0.0 };
+    // Where each phrase's sound ends: its last hold, or a final consonant's release.
+    let sound_end = |i: usize| slots[i].hold_end_s + if phonemes[i].is_vowel() { 0.0 } else { tr };
+    let end_s = sound_end(phonemes.len() - 1);
 
     let mut gestures = Vec::new();
     // Vowels: a continuous tier.
@@ -1050,23 +959,47 @@ fn plan(phonemes: &[Phoneme], timing: &Timing) -> (Vec<Planned>, Vec<(Contour, f
             .unwrap_or(std::cmp::Ordering::Equal)
     });
 
-    // Contours.
-    let fall_start = (end_s - f64::from(timing.final_fall_s)).max(rest);
-    let peak_slot = vowels.first().map_or(slots[0], |&i| slots[i]);
-    let peak_s = 0.5 * (peak_slot.hold_start_s + peak_slot.hold_end_s);
-    let contours = vec![
-        (Contour::F0, 0.0, f64::from(F0_START_HZ)),
-        (Contour::F0, peak_s, f64::from(F0_PEAK_HZ)),
-        (Contour::F0, end_s, f64::from(F0_END_HZ)),
-        (Contour::LungPressure, 0.0, 0.0),
-        (Contour::LungPressure, rest, f64::from(LUNG_PRESSURE_PA)),
-        (
-            Contour::LungPressure,
-            fall_start,
-            f64::from(LUNG_PRESSURE_PA),
-        ),
-        (Contour::LungPressure, end_s, 0.0),
-    ];
+    // Contours: the prosody of each phrase.
+    let marked = phonemes.iter().any(|p| p.stress_mark);
+    let phrases: Vec<Phrase> = ranges
+        .iter()
+        .map(|r| {
+            let accented = |i: usize| {
+                let p = &phonemes[i];
+                if marked {
+                    return p.marks.primary;
+                }
+                // Unmarked: the first vowel but [ə] of the phrase.
+                p.is_vowel()
+                    && p.symbol != "ə"
+                    && !(r.start..i).any(|j| phonemes[j].is_vowel() && phonemes[j].symbol != "ə")
+            };
+            let voiced_end_s = r
+                .clone()
+                .rev()
+                .find(|&i| is_sonorant(&phonemes[i]))
+                .map_or(sound_end(r.end - 1), |i| slots[i].hold_end_s);
+            Phrase {
+                start_s: slots[r.start].onset_s,
+                end_s: sound_end(r.end - 1),
+                voiced_end_s,
+                tune: phonemes[r.end - 1]
+                    .marks
+                    .boundary
+                    .map_or(notation::Tune::Fall, |b| b.tune),
+                accents: r
+                    .clone()
+                    .filter(|&i| phonemes[i].is_vowel() && accented(i))
+                    .map(|i| Accent {
+                        onset_s: slots[i].onset_s,
+                        hold_start_s: slots[i].hold_start_s,
+                        hold_end_s: slots[i].hold_end_s,
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let contours = prosody::contours(&phrases, voice, rest, f64::from(timing.final_fall_s));
     // The tempo scales the whole plan.
     let k = f64::from(timing.tempo);
     for g in &mut gestures {
@@ -1099,9 +1032,27 @@ pub fn score_with<L: PostureNames + ?Sized>(
     timing: &Timing,
     lib: &L,
 ) -> Result<Box<HostScore>> {
+    score_of(&parse(text)?, text, timing, &Prosody::default(), lib)
+}
+
+/// The score of `phonemes` (parsed from `text`, which errors show) with `timing` and the voice
+/// of `prosody`, posture names resolved in `lib`.
+pub fn score_of<L: PostureNames + ?Sized>(
+    phonemes: &[Phoneme],
+    text: &str,
+    timing: &Timing,
+    prosody: &Prosody,
+    lib: &L,
+) -> Result<Box<HostScore>> {
     timing.validate()?;
-    let phonemes = parse(text)?;
-    let (gestures, contours, end_s) = plan(&phonemes, timing);
+    prosody.validate()?;
+    if phonemes.is_empty() {
+        return Err(Error::Phonemes {
+            text: shown(text),
+            message: "no phonemes to say".to_owned(),
+        });
+    }
+    let (gestures, contours, end_s) = plan(phonemes, timing, prosody);
     if end_s > f64::from(MAX_DURATION_S) {
         return Err(Error::Phonemes {
             text: shown(text),
