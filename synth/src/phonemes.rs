@@ -244,6 +244,7 @@ const fn diphthong(symbol: &'static str, from: &'static str, to: &'static str) -
         kind: Kind::Diphthong { from, to },
         length: 0,
         stress_mark: false,
+        marks: Marks::NONE,
     }
 }
 
@@ -685,7 +686,7 @@ fn phrase_ranges(phonemes: &[Phoneme]) -> Vec<std::ops::Range<usize>> {
 /// or an approximant.
 fn is_sonorant(p: &Phoneme) -> bool {
     match p.kind {
-        Kind::Vowel => true,
+        Kind::Vowel | Kind::Diphthong { .. } => true,
         Kind::Consonant { nasal, .. } => {
             nasal || matches!(p.symbol, "l" | "ɹ" | "w" | "j" | "l\u{329}" | "n\u{329}")
         }
