@@ -98,11 +98,6 @@ fn every_unknown_symbol_is_named_at_once_with_a_hint_of_its_notation() {
             "`K2` at character 7 (a consonant takes no stress digit",
         ],
     );
-    // A symbol of the notations whose phoneme the inventory lacks is named as such.
-    assert_refused(
-        &["score", "--sampa", "aTa"],
-        &["not in the inventory yet: `T` at character 2 ([θ])"],
-    );
 }
 
 #[test]

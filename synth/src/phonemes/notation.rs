@@ -122,13 +122,6 @@ pub const ALIASES: [(&str, &str); 10] = [
     ("ɡ", "g"),
 ];
 
-/// The phonemes the notations know beyond today's [`INVENTORY`]: each is reported as not yet in
-/// the inventory rather than as unknown, until the inventory has it.
-pub const PLANNED: [&str; 20] = [
-    "ɪ", "ɝ", "ɚ", "aɪ", "aʊ", "ɔɪ", "eɪ", "oʊ", "ɹ", "w", "j", "θ", "ð", "ʒ", "tʃ", "dʒ", "ʔ",
-    "ɾ", "n\u{329}", "l\u{329}",
-];
-
 /// X-SAMPA spellings (Wells 1995): `(X-SAMPA, IPA)`. The lower-case letters that are the same in
 /// both (p b m f v t d n s z l k g h i e a o u w j) are taken as they are.
 pub const SAMPA: [(&str, &str); 28] = [
@@ -511,12 +504,11 @@ fn longest<'a>(
     best
 }
 
-/// The IPA spellings: the inventory's symbols, the planned ones and [`ALIASES`].
+/// The IPA spellings: the inventory's symbols and [`ALIASES`].
 fn ipa_spellings() -> impl Iterator<Item = (&'static str, &'static str)> {
     INVENTORY
         .iter()
         .map(|p| (p.symbol, p.symbol))
-        .chain(PLANNED.iter().map(|&s| (s, s)))
         .chain(ALIASES.iter().copied())
         // The tie bar of the affricates, which IPA keyboards may type.
         .chain([("t\u{361}ʃ", "tʃ"), ("d\u{361}ʒ", "dʒ"), ("ɜ\u{2de}", "ɝ")])
@@ -672,6 +664,9 @@ fn ipa_hint(c: char) -> String {
         ',' | '?' | '!' | ';' => {
             hints.push("punctuation makes phrase breaks in --text; in IPA, write `|` or `‖`".into())
         }
+        // IPA's [r] is a trill, [y] a rounded front vowel: not English's r and y.
+        'r' | 'ɻ' => hints.push("English r is the approximant [ɹ]".into()),
+        'y' => hints.push("English y is [j]".into()),
         _ => {}
     }
     if hints.is_empty() {
@@ -802,19 +797,29 @@ mod tests {
         for (ipa, sampa, arpabet) in [
             ("ˈmæsk", "\"m{sk", "M AE1 S K"),
             ("ˈbæd | ˈkæt", "\"b{d | \"k{t", "B AE1 D , K AE1 T"),
-            ("ˈsæd ˈnoz", "\"s{d \"noz", "S AE1 D # N OW1 Z"),
+            ("ˈsæd ˈnoʊz", "\"s{d \"noUz", "S AE1 D # N OW1 Z"),
+            ("ðə ˈbɝtʃ", "D@ \"b3`tS", "DH AH0 # B ER1 CH"),
+            (
+                "ˈjɛloʊ ˈwɪndoʊ",
+                "\"jEloU \"wIndoU",
+                "Y EH1 L OW0 # W IH1 N D OW0",
+            ),
+            ("ˈmɛʒɚ ˈθɪŋ", "\"mEZ@` \"TIN", "M EH1 ZH ER0 # TH IH1 NG"),
+            (
+                "ˈdʒʌdʒ ˈaɪ ˈhaʊ ˈbɔɪ ˈɹeɪn",
+                "\"dZVdZ \"aI \"haU \"bOI \"r\\eIn",
+                "JH AH1 JH # AY1 # HH AW1 # B OY1 # R EY1 N",
+            ),
             ("əˈbʌv", "@\"bVv", "AH0 B AH1 V"),
             ("ˌmænˈʃɔ", "%m{n\"SO", "M AE2 N SH AO1"),
         ] {
             let want = parse(ipa).unwrap();
             assert_eq!(parse_in(sampa, Notation::Sampa).unwrap(), want, "{sampa}");
-            if !arpabet.contains("OW") {
-                assert_eq!(
-                    parse_in(arpabet, Notation::Arpabet).unwrap(),
-                    want,
-                    "{arpabet}"
-                );
-            }
+            assert_eq!(
+                parse_in(arpabet, Notation::Arpabet).unwrap(),
+                want,
+                "{arpabet}"
+            );
         }
     }
 
@@ -826,14 +831,39 @@ mod tests {
         assert_eq!(symbols("aSa", Notation::Sampa), ["a", "ʃ", "a"]);
         assert_eq!(symbols("{NE", Notation::Sampa), ["æ", "ŋ", "ɛ"]);
         assert_eq!(symbols("AA1 NG", Notation::Arpabet), ["ɑ", "ŋ"]);
-        // An affricate is one symbol, which the inventory may not have yet.
-        let m = message("atʃa", Notation::Ipa);
-        assert!(
-            m.contains("not in the inventory yet: `tʃ` at character 2 ([tʃ])"),
-            "{m}"
+        // An affricate is one symbol, a diphthong one, a syllabic consonant one.
+        assert_eq!(symbols("atʃa", Notation::Ipa), ["a", "tʃ", "a"]);
+        assert_eq!(symbols("at\u{361}ʃa", Notation::Ipa), ["a", "tʃ", "a"]);
+        assert_eq!(symbols("atSa", Notation::Sampa), ["a", "tʃ", "a"]);
+        assert_eq!(symbols("baɪt", Notation::Ipa), ["b", "aɪ", "t"]);
+        assert_eq!(
+            symbols("bVtn=", Notation::Sampa),
+            ["b", "ʌ", "t", "n\u{329}"]
         );
-        let m = message("atSa", Notation::Sampa);
-        assert!(m.contains("`tS` at character 2 ([tʃ])"), "{m}");
+        assert_eq!(symbols("CH ER1", Notation::Arpabet), ["tʃ", "ɝ"]);
+    }
+
+    #[test]
+    fn every_symbol_of_the_notations_is_in_the_inventory() {
+        for (sampa, ipa) in SAMPA {
+            assert!(in_inventory(ipa), "X-SAMPA `{sampa}` names [{ipa}]");
+        }
+        for ipa in SAMPA_AS_IS {
+            assert!(in_inventory(ipa), "X-SAMPA `{ipa}`");
+        }
+        for (arpabet, stressed, unstressed) in ARPABET {
+            assert!(
+                in_inventory(stressed),
+                "ARPAbet `{arpabet}` names [{stressed}]"
+            );
+            assert!(
+                in_inventory(unstressed),
+                "ARPAbet `{arpabet}0` names [{unstressed}]"
+            );
+        }
+        for (spelling, ipa) in ipa_spellings() {
+            assert!(in_inventory(ipa), "IPA `{spelling}` names [{ipa}]");
+        }
     }
 
     #[test]
@@ -869,6 +899,13 @@ mod tests {
         assert!(m.contains("`QQ` at character 12"), "{m}");
         let m = message("a,ka", Notation::Ipa);
         assert!(m.contains("in IPA, write `|` or `‖`"), "{m}");
+        let m = message("ˈreɪn jes", Notation::Ipa);
+        assert!(
+            m.contains("`r` at character 2 (English r is the approximant [ɹ])"),
+            "{m}"
+        );
+        let m = message("yes", Notation::Ipa);
+        assert!(m.contains("`y` at character 1 (English y is [j])"), "{m}");
     }
 
     #[test]
