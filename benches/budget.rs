@@ -6,7 +6,8 @@
 //! - `plant`: the biomechanical plant and its geometry, one 1 ms control frame after another,
 //!   under a command sequence that sweeps every muscle, the jaw, the lips and the velum through
 //!   their ranges with abrupt jumps and contacts (a velar closure with GGP and STY, a lip
-//!   closure), so the count covers the contact and saturation paths.
+//!   closure), so the count covers the contact and saturation paths. `plant-air`: the same with
+//!   the air pressure of a closure (800 Pa) on the tongue at every step.
 //! - `voice`: the acoustics alone at 44.1 kHz (a `Voice` with up to 40 oral and 20 nasal
 //!   sections), a one-second cycle of vowel, lip closure and release, and nasal murmur
 //!   (`workloads::voice_target`), with the sample loop the CPU runs best (AVX2 where it has
@@ -127,10 +128,14 @@ fn main() {
     let workload = args.first().map(String::as_str).unwrap_or("plant");
     let seconds: f64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1.0);
     match workload {
-        "plant" => {
+        "plant" | "plant-air" => {
             let speaker = Speaker::generic_male();
             let params = PlantParams::default();
             let mut plant = Plant::new(&speaker, params).expect("default plant");
+            if workload == "plant-air" {
+                // The air behind a closure at a lung pressure of 800 Pa, on every step.
+                plant.set_air_pressure(800.0);
+            }
             let rest = MotorCommand::rest(&speaker);
             let frames = (seconds / f64::from(params.frame_s)).round() as usize;
             let acc = run_workload(&mut plant, &rest, frames);

@@ -1,7 +1,9 @@
 //! The loops experiment with the fitted postures, against the seed's findings (*On loops and
 //! articulatory biomechanics*, §3.2–3.3): forward loops with sliding along the palate in [ɑkɑ]
 //! and [uku], less sliding in [iki], backward sliding in [ikɑ], loops that begin before the
-//! closure, and friction that shrinks the loops without removing them. Also: the figures are
+//! closure, and friction that shrinks the loops without removing them; the seed's numbers
+//! (issue 16's done-when), with a strict list of those not yet met; the air on the tongue: the
+//! pressure behind the closure, and how little it changes the loops. Also: the figures are
 //! mirrored (anterior to the left) and show the nodes' paths, and `tractus loops` refuses bad
 //! input.
 
@@ -11,7 +13,7 @@ mod cli;
 mod svg;
 
 use std::sync::OnceLock;
-use tractus_core::LIBRARY;
+use tractus_core::{LIBRARY, PlantParams};
 use tractus_synth::loops::{self, DEFAULT_FRICTION, Experiment, MIN_LOOP_AREA_MM2, Measure, NODES};
 
 fn free() -> &'static Experiment {
@@ -22,6 +24,11 @@ fn free() -> &'static Experiment {
 fn held() -> &'static Experiment {
     static E: OnceLock<Experiment> = OnceLock::new();
     E.get_or_init(|| loops::experiment(DEFAULT_FRICTION, &LIBRARY).unwrap())
+}
+
+fn aired() -> &'static Experiment {
+    static E: OnceLock<Experiment> = OnceLock::new();
+    E.get_or_init(|| loops::experiment_with(&PlantParams::default(), true, &LIBRARY).unwrap())
 }
 
 fn get<'a>(e: &'a Experiment, name: &str) -> &'a Measure {
@@ -212,4 +219,175 @@ fn bad_loops_arguments_are_refused() {
         );
     }
     assert!(text.contains("with friction 0.3"), "{text}");
+}
+
+/// The seed's numbers (§3.2, §3.3) that the frictionless experiment does not reach yet; see
+/// `docs/loops.md` for why. Strict: a criterion listed that is met fails the test, as does an
+/// unlisted one that is not.
+const NOT_YET_MET: &[&str] = &[
+    "[aka] sliding within 50 % of +2.5 mm",
+    "[iki] sliding within 50 % of +1.0 mm",
+    "[aka] width within 50 % of 4.0 mm",
+];
+
+/// Within ±50 % of the seed's value (and of its sign).
+fn near(v: f64, seed: f64) -> bool {
+    (v - seed).abs() <= 0.5 * seed.abs()
+}
+
+#[test]
+fn the_seeds_numbers_are_met_or_listed() {
+    let mut criteria: Vec<(String, bool)> = Vec::new();
+    for (name, seed) in [("aka", 2.5), ("uku", 2.5), ("iki", 1.0), ("ika", -1.0)] {
+        let m = get(free(), name);
+        criteria.push((
+            format!("[{name}] sliding within 50 % of {seed:+.1} mm"),
+            m.contact_ms > 0.0 && near(m.sliding_mm, seed),
+        ));
+    }
+    criteria.push((
+        "[aka] width within 50 % of 4.0 mm".into(),
+        near(get(free(), "aka").width_mm, 4.0),
+    ));
+    for name in ["aka", "uku"] {
+        criteria.push((
+            format!("[{name}] four forward loops"),
+            get(free(), name).forward == NODES,
+        ));
+    }
+    let newly_unmet: Vec<&str> = criteria
+        .iter()
+        .filter(|(c, met)| !met && !NOT_YET_MET.contains(&c.as_str()))
+        .map(|(c, _)| c.as_str())
+        .collect();
+    let now_met: Vec<&str> = criteria
+        .iter()
+        .filter(|(c, met)| *met && NOT_YET_MET.contains(&c.as_str()))
+        .map(|(c, _)| c.as_str())
+        .collect();
+    let unknown: Vec<&&str> = NOT_YET_MET
+        .iter()
+        .filter(|n| !criteria.iter().any(|(c, _)| c == **n))
+        .collect();
+    assert!(
+        newly_unmet.is_empty() && now_met.is_empty() && unknown.is_empty(),
+        "not met and not listed: {newly_unmet:?}\nmet but listed: {now_met:?}\nlisted, \
+         unknown: {unknown:?}\n{}",
+        table(free())
+    );
+}
+
+/// Behind the velar closure the air is nearly at the lung pressure (no flow, so no drop along
+/// the tract): at least 80 % of the 800 Pa the front end gives.
+#[test]
+fn the_air_behind_the_closure_reaches_the_lung_pressure() {
+    for m in &aired().measures {
+        assert!(
+            m.lung_pa >= 800.0 && m.closure_pressure_pa >= 0.8 * m.lung_pa,
+            "[{}]: {:.0} Pa behind the closure, lung pressure {:.0} Pa",
+            m.sequence.text,
+            m.closure_pressure_pa,
+            m.lung_pa
+        );
+    }
+    // Without air the plant feels nothing.
+    for m in &free().measures {
+        assert_eq!(m.closure_pressure_pa, 0.0);
+    }
+}
+
+/// The air moves the tongue (the coupling is on), but the loops stay the tongue's own, as the
+/// seed concluded against Houde's hypothesis: [ɑkɑ] and [uku] loop forward as many times, and
+/// the air changes each sequence's sliding by less than a quarter of the [ɑkɑ] sliding.
+#[test]
+fn the_air_pushes_the_tongue_but_the_loops_stay_biomechanical() {
+    let moved = free()
+        .runs
+        .iter()
+        .zip(&aired().runs)
+        .flat_map(|(a, b)| a.surface_mm.iter().zip(&b.surface_mm))
+        .flat_map(|(a, b)| a.iter().zip(b))
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .fold(0.0f32, f32::max);
+    assert!(moved > 0.05, "the air moved no node more than {moved} mm");
+    let aka = get(free(), "aka").sliding_mm.abs();
+    for (a, b) in free().measures.iter().zip(&aired().measures) {
+        let added = b.sliding_mm - a.sliding_mm;
+        assert!(
+            added.abs() < 0.25 * aka,
+            "[{}]: the air adds {added:+.2} mm of sliding\n{}",
+            a.sequence.text,
+            loops::air_table(&free().measures, &aired().measures)
+        );
+    }
+    for name in ["aka", "uku"] {
+        assert_eq!(
+            get(aired(), name).forward,
+            get(free(), name).forward,
+            "[{name}]\n{}",
+            loops::air_table(&free().measures, &aired().measures)
+        );
+    }
+}
+
+#[test]
+fn loops_sets_the_air_beside_the_still_runs() {
+    let dir = cli::scratch_dir("loops-air");
+    let out = cli::tractus(&[
+        "loops",
+        "--air",
+        "--out",
+        dir.join("figs").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("without and with air, friction 0:"), "{text}");
+    assert!(text.contains("% of 800"), "{text}");
+    for name in ["aka", "iki", "uku", "ika"] {
+        assert!(dir.join("figs").join(format!("{name}.svg")).is_file());
+        assert!(dir.join("figs").join(format!("{name}_air.svg")).is_file());
+    }
+}
+
+/// `say --air` and `render --air` render with the air on the tongue: the sound differs from
+/// the one without, which is the default.
+#[test]
+fn say_and_render_take_air() {
+    let dir = cli::scratch_dir("loops-say-air");
+    let wav = |name: &str| dir.join(name).to_str().unwrap().to_owned();
+    for args in [
+        vec![
+            "say".to_owned(),
+            "aka".into(),
+            "-o".into(),
+            wav("still.wav"),
+        ],
+        vec![
+            "say".into(),
+            "aka".into(),
+            "--air".into(),
+            "-o".into(),
+            wav("air.wav"),
+        ],
+    ] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = cli::tractus(&args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let (still, air) = (
+        std::fs::read(dir.join("still.wav")).unwrap(),
+        std::fs::read(dir.join("air.wav")).unwrap(),
+    );
+    assert_eq!(still.len(), air.len());
+    assert_ne!(still, air, "--air changed nothing");
+    let out = cli::tractus(&["render", "--help"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("--air"));
 }

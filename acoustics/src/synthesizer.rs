@@ -257,6 +257,13 @@ impl Synthesizer {
         }
     }
 
+    /// Sets the air pressure the tongue feels from the next plant step on, Pa
+    /// ([`Plant::set_air_pressure`]); 0, the default, loads nothing. [`Synthesizer::reset`]
+    /// clears it.
+    pub fn set_air_pressure(&mut self, pressure_pa: f32) {
+        self.plant.set_air_pressure(pressure_pa);
+    }
+
     /// Whether the next sample starts a new control frame.
     pub fn at_frame_start(&self) -> bool {
         self.pos == 0

@@ -17,7 +17,9 @@
 //! 2. [`TongueModel::tissue_loads`] and [`Fibres::measure`]: the forces on the free nodes,
 //!    co-rotated elasticity with activation stiffening ([`crate::tongue`]), gravity, the
 //!    floor-of-mouth spring, and the incompressibility pressure of the previous step (warm
-//!    start); each fibre's length, rate, λ and gradient, and its transverse stiffness;
+//!    start), and the air pressure behind the tract's constriction on the surface facing it
+//!    ([`tongue::air_loads`], when [`Plant::set_air_pressure`] gives one); each fibre's
+//!    length, rate, λ and gradient, and its transverse stiffness;
 //! 3. [`TongueModel::update_velocities`]: velocities semi-implicitly,
 //!    `(m + dt c + dt² k_i) v⁺ = m v + dt f + dt² k_i v`, with `c` the tissue damping and `k_i` a
 //!    rotation-invariant bound of the node's diagonal stiffness (elastic blocks, the floor
@@ -227,6 +229,9 @@ pub struct Plant {
     grid_stale: bool,
     fault: Option<Fault>,
     silenced: bool,
+    /// Pressure of the cavity behind the tract's narrowest constriction, Pa
+    /// ([`Plant::set_air_pressure`]).
+    air_pa: f32,
 }
 
 fn clamp_or(v: f32, range: [f32; 2], prev: f32, bad: &mut bool) -> f32 {
@@ -323,6 +328,7 @@ impl Plant {
             grid_stale: false,
             fault: None,
             silenced: false,
+            air_pa: 0.0,
         };
         plant.measure();
         Ok(plant)
@@ -335,7 +341,31 @@ impl Plant {
         self.fault = None;
         self.silenced = false;
         self.grid_stale = false;
+        self.air_pa = 0.0;
         self.measure();
+    }
+
+    /// Sets the air pressure the tongue feels from the next mechanics step on: `pressure_pa`,
+    /// Pa above atmospheric, is the pressure of the cavity behind the tract's narrowest
+    /// constriction (the acoustic model's, at the control rate), and it pushes the tongue
+    /// surface that faces that cavity into the tongue along the surface's normal
+    /// ([`tongue::air_loads`]) over the speaker's tongue width
+    /// ([`Speaker::tongue_width_mm`], 35 mm: the breadth of the reference model's tongue,
+    /// close to the 40–50 mm breadth of the adult dorsum, of which the lateral margins are
+    /// sealed against the teeth in a velar closure). It holds until changed; 0 (the default,
+    /// and after [`Plant::reset`]) loads nothing, so that the plant is then exactly the one
+    /// without air. A non-finite value is taken as 0; the value is clamped to ±20 kPa.
+    pub fn set_air_pressure(&mut self, pressure_pa: f32) {
+        self.air_pa = if pressure_pa.is_finite() {
+            pressure_pa.clamp(-20_000.0, 20_000.0)
+        } else {
+            0.0
+        };
+    }
+
+    /// The air pressure the tongue feels ([`Plant::set_air_pressure`]), Pa.
+    pub fn air_pressure_pa(&self) -> f32 {
+        self.air_pa
     }
 
     /// Advances one plant step under `cmd`. Never fails: out-of-range commands are clamped,
@@ -475,6 +505,13 @@ impl Plant {
         let mut loads =
             self.model
                 .tissue_loads(&st.x, &stiff, &st.pressure_n_per_mm, rest, &jaw, &lar);
+        tongue::air_loads(
+            &st.x,
+            &st.contact.wall,
+            self.air_pa,
+            self.speaker.tongue_width_mm,
+            &mut loads.force_n,
+        );
         self.fibres.measure(
             &st.x,
             &st.v,

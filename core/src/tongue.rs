@@ -37,7 +37,7 @@ use crate::articulators::Rigid;
 use crate::muscle::{MUSCLES, Muscle};
 use crate::plant::{PlantError, check};
 use crate::speaker::{
-    COLS, ELEMENTS, HYOID_NODE, NODES, ROWS, Speaker, element_nodes, node, polygon_area,
+    COLS, ELEMENTS, HYOID_NODE, NODES, ROWS, SURFACE, Speaker, element_nodes, node, polygon_area,
 };
 
 /// Material and load parameters of the tongue tissue.
@@ -790,6 +790,50 @@ pub fn hold_nodes(
     x[HYOID_NODE] = p;
 }
 
+/// The air's load on the tongue surface: the pressure `pressure_pa` (Pa, above atmospheric) of
+/// the cavity behind the tract's narrowest constriction pushes the surface that faces that
+/// cavity into the tongue, along the surface's normal. The plant is a midsagittal slab, so the
+/// surface it loads is each segment's length times `width_mm`, the breadth of the tongue the
+/// air presses on (see [`crate::plant::Plant::set_air_pressure`]); each segment's force,
+/// `p · length · width`, is shared equally by its two end nodes, so a node carries half of each
+/// neighbouring segment (its share of surface).
+///
+/// The cavity is the one behind the closure: the surface from the rearmost surface node that
+/// touches the outer wall (`wall_contact`, indexed by [`crate::speaker::OUTLINE`]) to the root;
+/// without contact (the tract closed or narrowed at the lips or by the tip off the wall), the
+/// whole surface from tip to root. Adds to `force_n` (N); `pressure_pa` 0 adds nothing.
+///
+/// Sign: the surface runs from the tip to the root, so the vector `(d_y, −d_x)` of a segment
+/// `d` points out of the tongue into the air; the air's force is opposite to it.
+#[inline]
+pub fn air_loads(
+    x: &[[f32; 2]; NODES],
+    wall_contact: &[bool],
+    pressure_pa: f32,
+    width_mm: f32,
+    force_n: &mut [[f32; 2]; NODES],
+) {
+    if pressure_pa == 0.0 {
+        return;
+    }
+    // Surface node i is outline entry i + COLS − 1 (the outline's anterior row comes first).
+    let first = (0..ROWS)
+        .rev()
+        .find(|&i| wall_contact.get(i + COLS - 1).copied().unwrap_or(false))
+        .unwrap_or(0);
+    // N per mm² of segment vector: Pa is 1e-6 N/mm², half to each end node.
+    let q = 0.5 * pressure_pa * 1e-6 * width_mm;
+    for i in first..ROWS - 1 {
+        let (a, b) = (SURFACE[i], SURFACE[i + 1]);
+        let d = [x[b][0] - x[a][0], x[b][1] - x[a][1]];
+        let f = [-q * d[1], q * d[0]];
+        for n in [a, b] {
+            force_n[n][0] += f[0];
+            force_n[n][1] += f[1];
+        }
+    }
+}
+
 /// Pulls each element's warm-start pressure toward the mean of its edge neighbours by `beta`:
 /// damps the checkerboard pressure mode of one-pressure-per-quad incompressibility (Q1/P0),
 /// which no displacement sees but which the warm start would otherwise carry from step to step.
@@ -855,6 +899,43 @@ pub fn correct_velocities(
 mod tests {
     use super::*;
     use crate::speaker::ROWS;
+
+    /// The air's force on the surface is the pressure times the surface it loads (its chord
+    /// times the width, for the straight parts), into the tongue; nothing without pressure.
+    #[test]
+    fn the_air_pushes_the_surface_behind_the_closure_into_the_tongue() {
+        let s = Speaker::generic_male();
+        let x = s.rest_nodes_mm;
+        let outline = crate::speaker::OUTLINE.len();
+        let mut none = [[0.0f32; 2]; NODES];
+        air_loads(&x, &[false; 64][..outline], 0.0, 35.0, &mut none);
+        assert!(none.iter().all(|f| *f == [0.0, 0.0]));
+
+        // Contact at surface node 6: only it and the nodes behind it are loaded.
+        let mut wall = [false; 64];
+        wall[6 + COLS - 1] = true;
+        let mut f = [[0.0f32; 2]; NODES];
+        air_loads(&x, &wall[..outline], 800.0, 35.0, &mut f);
+        for (i, &n) in SURFACE.iter().enumerate() {
+            let loaded = f[n] != [0.0, 0.0];
+            assert_eq!(loaded, i >= 6, "surface node {i}");
+        }
+        // The sum is p · w · (the chord from node 6 to the root, turned into the tongue).
+        let (a, b) = (x[SURFACE[6]], x[SURFACE[ROWS - 1]]);
+        let q = 800.0e-6 * 35.0;
+        let want = [-q * (b[1] - a[1]), q * (b[0] - a[0])];
+        let sum = f
+            .iter()
+            .fold([0.0f32; 2], |s, v| [s[0] + v[0], s[1] + v[1]]);
+        for k in 0..2 {
+            assert!((sum[k] - want[k]).abs() < 1e-5, "{sum:?} vs {want:?}");
+        }
+        // The dorsum is pushed down (into the tongue), the root forward.
+        let dorsum = f[SURFACE[7]];
+        let root = f[SURFACE[ROWS - 2]];
+        assert!(dorsum[1] < 0.0, "dorsum {dorsum:?}");
+        assert!(root[0] > 0.0, "root {root:?}");
+    }
 
     fn model() -> (Speaker, TongueModel) {
         let s = Speaker::generic_male();

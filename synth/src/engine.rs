@@ -36,6 +36,12 @@ pub struct EngineSettings {
     /// The plant's parameters (contact friction, tissue, ...); its plant step and mechanics step
     /// are set from the sample rate whatever this says. Default: [`PlantParams::default`].
     pub plant: PlantParams,
+    /// Air on the tongue (`--air`): after each control frame, the mean over the frame of the
+    /// acoustic model's pressure behind the narrowest constriction is given to the plant
+    /// ([`tractus_core::Plant::set_air_pressure`]), which pushes the tongue surface facing that
+    /// cavity during the next frame; the tongue's movement changes the tract and so the
+    /// pressure. Default off: the plant feels no air, and the sound is that of before.
+    pub air: bool,
 }
 
 impl Default for EngineSettings {
@@ -45,6 +51,7 @@ impl Default for EngineSettings {
             tail_s: TAIL_S,
             library: LIBRARY,
             plant: PlantParams::default(),
+            air: false,
         }
     }
 }
@@ -397,13 +404,16 @@ pub fn render_streamed<const G: usize, const B: usize>(
     while done < total {
         let n = frame.min(total - done);
         let block = &mut block[..n];
-        let row = if trace {
+        let row = if trace || settings.air {
             let mut means = FrameMeans::default();
             for y in block.iter_mut() {
                 synth.process(score, core::slice::from_mut(y));
                 means.add(&synth.voice().probe());
             }
-            Some(trace_row(&synth, &means, sections))
+            if settings.air {
+                synth.set_air_pressure(means.mean(means.constriction_pa));
+            }
+            trace.then(|| trace_row(&synth, &means, sections))
         } else {
             synth.process(score, block);
             None

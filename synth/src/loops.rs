@@ -182,6 +182,12 @@ pub struct Run {
     pub sequence: Sequence,
     /// Contact friction coefficient.
     pub friction: f32,
+    /// Whether the tongue felt the air ([`EngineSettings::air`]).
+    pub air: bool,
+    /// The score's highest lung pressure, Pa.
+    pub lung_pa: f32,
+    /// The air pressure the tongue felt during each control frame, Pa (0 without air).
+    pub air_pa: Vec<f32>,
     /// End of each control frame, s.
     pub t_s: Vec<f32>,
     /// Surface nodes, tip (0) to root, mm, Tractus frame, per frame.
@@ -204,17 +210,32 @@ pub fn run(seq: &Sequence, friction: f32, lib: &Library) -> Result<Run> {
             "--friction {friction}: the coefficient must be within 0 to 10"
         )));
     }
-    let (score, k0, k1) = score(seq, lib)?;
     let mut plant = PlantParams::default();
     plant.contact.friction = friction;
+    run_with(seq, &plant, false, lib)
+}
+
+/// Renders `seq` with the plant `plant` (its contact friction included), with or without air
+/// on the tongue ([`EngineSettings::air`]), and keeps the surface nodes and their contacts.
+pub fn run_with(seq: &Sequence, plant: &PlantParams, air: bool, lib: &Library) -> Result<Run> {
+    let (score, k0, k1) = score(seq, lib)?;
     let settings = EngineSettings {
         library: *lib,
-        plant,
+        plant: *plant,
+        air,
         ..EngineSettings::default()
     };
+    let lung_pa = score
+        .breakpoints(tractus_core::score::Contour::LungPressure)
+        .iter()
+        .map(|b| b.value)
+        .fold(0.0f32, f32::max);
     let mut r = Run {
         sequence: *seq,
-        friction,
+        friction: plant.contact.friction,
+        air,
+        lung_pa,
+        air_pa: Vec::new(),
         t_s: Vec::new(),
         surface_mm: Vec::new(),
         contact: Vec::new(),
@@ -229,6 +250,7 @@ pub fn run(seq: &Sequence, friction: f32, lib: &Library) -> Result<Run> {
         &mut |s| {
             let p = s.plant();
             r.t_s.push(p.time_s() as f32);
+            r.air_pa.push(p.air_pressure_pa());
             r.surface_mm.push(p.surface_mm());
             let st = p.state();
             r.contact
@@ -301,6 +323,13 @@ pub struct Measure {
     pub sequence: Sequence,
     /// Friction coefficient of the run.
     pub friction: f32,
+    /// Whether the tongue felt the air.
+    pub air: bool,
+    /// The largest air pressure the tongue felt while the tract was closed, Pa (0 without
+    /// air or without closure).
+    pub closure_pressure_pa: f64,
+    /// The score's highest lung pressure, Pa.
+    pub lung_pa: f64,
     /// Per node.
     pub nodes: [NodeMeasure; NODES],
     /// Forward loops among the nodes.
@@ -491,9 +520,17 @@ pub fn measure(run: &Run, nodes: [usize; NODES], speaker: &Speaker) -> Measure {
         })
         .unwrap_or(0);
     let closure = longest_run(run.closed[w.clone()].iter().copied(), w.start);
+    let closure_pressure_pa = w
+        .clone()
+        .filter(|&f| run.closed[f])
+        .map(|f| f64::from(run.air_pa[f]))
+        .fold(0.0, f64::max);
     Measure {
         sequence: run.sequence,
         friction: run.friction,
+        air: run.air,
+        closure_pressure_pa,
+        lung_pa: f64::from(run.lung_pa),
         nodes: per,
         forward: per.iter().filter(|n| n.direction() == "forward").count(),
         backward: per.iter().filter(|n| n.direction() == "backward").count(),
@@ -545,6 +582,34 @@ pub fn table(measures: &[Measure]) -> String {
     s
 }
 
+/// The measures without air (`still`) and with it (`air`) side by side: sliding and width,
+/// what the air adds to them, and the largest pressure behind the closure against the lung
+/// pressure.
+pub fn air_table(still: &[Measure], air: &[Measure]) -> String {
+    let mut s = String::from(
+        "seq   loops still/air  width_mm still -> air  sliding_mm still -> air (added)  \
+         closure pressure Pa (of lung)\n",
+    );
+    for (a, b) in still.iter().zip(air) {
+        s.push_str(&format!(
+            "{:<5} {:<15} {:<22} {:<32} {:.0} ({:.0} % of {:.0})\n",
+            a.sequence.name,
+            format!("{}/{}", a.forward, b.forward),
+            format!("{:+.2} -> {:+.2}", a.width_mm, b.width_mm),
+            format!(
+                "{:+.2} -> {:+.2} ({:+.2})",
+                a.sliding_mm,
+                b.sliding_mm,
+                b.sliding_mm - a.sliding_mm
+            ),
+            b.closure_pressure_pa,
+            100.0 * b.closure_pressure_pa / b.lung_pa.max(f64::MIN_POSITIVE),
+            b.lung_pa,
+        ));
+    }
+    s
+}
+
 /// Per-node detail of `measures`.
 pub fn node_table(measures: &[Measure]) -> String {
     let mut s = String::from(
@@ -582,18 +647,32 @@ pub struct Experiment {
 /// Runs and measures all of [`SEQUENCES`] with contact friction `friction` and the postures of
 /// `lib`.
 pub fn experiment(friction: f32, lib: &Library) -> Result<Experiment> {
-    let speaker = Speaker::generic_male();
     let runs: Vec<Run> = SEQUENCES
         .iter()
         .map(|s| run(s, friction, lib))
         .collect::<Result<_>>()?;
+    Ok(experiment_of(runs))
+}
+
+/// Runs and measures all of [`SEQUENCES`] with the plant `plant`, with or without air, and the
+/// postures of `lib`.
+pub fn experiment_with(plant: &PlantParams, air: bool, lib: &Library) -> Result<Experiment> {
+    let runs: Vec<Run> = SEQUENCES
+        .iter()
+        .map(|s| run_with(s, plant, air, lib))
+        .collect::<Result<_>>()?;
+    Ok(experiment_of(runs))
+}
+
+fn experiment_of(runs: Vec<Run>) -> Experiment {
+    let speaker = Speaker::generic_male();
     let nodes = dorsal_nodes(&runs[0], &speaker);
     let measures = runs.iter().map(|r| measure(r, nodes, &speaker)).collect();
-    Ok(Experiment {
+    Experiment {
         nodes,
         runs,
         measures,
-    })
+    }
 }
 
 impl Experiment {
@@ -604,12 +683,18 @@ impl Experiment {
         self.runs
             .iter()
             .map(|r| {
-                let suffix = if r.friction > 0.0 { "_friction" } else { "" };
+                let suffix = match (r.friction > 0.0, r.air) {
+                    (false, false) => "",
+                    (true, false) => "_friction",
+                    (false, true) => "_air",
+                    (true, true) => "_friction_air",
+                };
                 let title = format!(
-                    "[{}], {}, friction {}: dorsal nodes {}-{} (anterior to the left)",
+                    "[{}], {}, friction {}{}: dorsal nodes {}-{} (anterior to the left)",
                     r.sequence.text,
                     r.sequence.k,
                     r.friction,
+                    if r.air { ", air" } else { "" },
                     self.nodes[0],
                     self.nodes[NODES - 1]
                 );

@@ -1,4 +1,4 @@
-//! `tractus loops [--out DIR] [--friction [COEF]] [--detail]`: the loops experiment of the seed
+//! `tractus loops [--out DIR] [--friction [COEF]] [--air] [--detail]`: the loops experiment of the seed
 //! ([`crate::loops`]): \[ɑkɑ\], \[iki\], \[uku\] and \[ikɑ\] with Table 1's timing, the back \[k\] in
 //! \[ɑ\] and \[u\] contexts and in \[ikɑ\], the front \[k\] in \[iki\].
 //!
@@ -10,15 +10,18 @@
 //! `<seq>_friction.svg` with friction) of the four nodes' paths under the palate and velum,
 //! anterior to the left. `--friction` turns on Coulomb friction along the walls (coefficient
 //! [`DEFAULT_FRICTION`] unless given) and also runs without
-//! it, printing both tables and how much the loops shrink.
+//! it, printing both tables and how much the loops shrink. `--air` also runs every condition
+//! with the air pressure behind the closure pushing on the tongue
+//! ([`crate::engine::EngineSettings::air`]) and sets the measures with and without air side by
+//! side (figures `<seq>_air.svg`, `<seq>_friction_air.svg`).
 
 use crate::error::Result;
-use crate::loops::{self, DEFAULT_FRICTION, Measure, experiment};
+use crate::loops::{self, DEFAULT_FRICTION, Experiment, Measure};
 use crate::{output, plots};
 use clap::Args as ClapArgs;
 use std::io::Write;
 use std::path::PathBuf;
-use tractus_core::LIBRARY;
+use tractus_core::{LIBRARY, PlantParams};
 
 /// Arguments of `tractus loops`.
 #[derive(Clone, Debug, ClapArgs)]
@@ -35,9 +38,20 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub friction: Option<f32>,
+    /// Also run with the air pressure behind the closure pushing on the tongue, and set the
+    /// results with and without air side by side.
+    #[arg(long)]
+    pub air: bool,
     /// Also print the measures of every node.
     #[arg(long)]
     pub detail: bool,
+}
+
+/// The experiment at contact friction `friction`, with or without air.
+fn experiment(friction: f32, air: bool) -> Result<Experiment> {
+    let mut plant = PlantParams::default();
+    plant.contact.friction = friction;
+    loops::experiment_with(&plant, air, &LIBRARY)
 }
 
 /// How much each measure shrinks from `free` to `held`, as text.
@@ -74,27 +88,46 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<()> {
              (default {DEFAULT_FRICTION})"
         )));
     }
-    let free_run = experiment(0.0, &LIBRARY)?;
-    let mut figures = free_run.figures()?;
-    let free = free_run.measures;
-    let mut text = loops::table(&free);
-    if args.detail {
-        text.push('\n');
-        text.push_str(&loops::node_table(&free));
-    }
-    if args.friction.is_some() {
-        let held_run = experiment(friction, &LIBRARY)?;
-        let more = held_run.figures()?;
-        let held = held_run.measures;
-        text.push_str(&format!("\nwith friction {friction}:\n"));
-        text.push_str(&loops::table(&held));
+    let mut figures = Vec::new();
+    let mut text = String::new();
+    let frictions: &[f32] = if args.friction.is_some() {
+        &[0.0, friction]
+    } else {
+        &[0.0]
+    };
+    let mut free: Vec<Measure> = Vec::new();
+    for &mu in frictions {
+        let still_run = experiment(mu, false)?;
+        figures.extend(still_run.figures()?);
+        let still = still_run.measures;
+        if mu > 0.0 {
+            text.push_str(&format!("\nwith friction {mu}:\n"));
+        }
+        text.push_str(&loops::table(&still));
         if args.detail {
             text.push('\n');
-            text.push_str(&loops::node_table(&held));
+            text.push_str(&loops::node_table(&still));
         }
-        text.push('\n');
-        text.push_str(&shrinkage(&free, &held));
-        figures.extend(more);
+        if mu > 0.0 {
+            text.push('\n');
+            text.push_str(&shrinkage(&free, &still));
+        }
+        if args.air {
+            let air_run = experiment(mu, true)?;
+            figures.extend(air_run.figures()?);
+            let air = air_run.measures;
+            text.push_str(&format!("\nwith air, friction {mu}:\n"));
+            text.push_str(&loops::table(&air));
+            if args.detail {
+                text.push('\n');
+                text.push_str(&loops::node_table(&air));
+            }
+            text.push_str(&format!("\nwithout and with air, friction {mu}:\n"));
+            text.push_str(&loops::air_table(&still, &air));
+        }
+        if mu == 0.0 {
+            free = still;
+        }
     }
     let mut outs = output::Outputs::new(&[])?;
     if let Some(dir) = &args.out {

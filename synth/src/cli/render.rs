@@ -44,6 +44,10 @@ pub struct OutputArgs {
     /// consonant's hold middle). Needs --plot.
     #[arg(long = "plot-times", value_name = "MS,...", requires = "plot")]
     pub plot_times: Option<String>,
+    /// Let the air pressure behind the tract's constriction push on the tongue (off by
+    /// default).
+    #[arg(long)]
+    pub air: bool,
 }
 
 /// Arguments of `tractus render`.
@@ -74,6 +78,7 @@ impl OutputArgs {
         }
         Ok(EngineSettings {
             sample_rate_hz: rate,
+            air: self.air,
             ..EngineSettings::default()
         })
     }
