@@ -680,6 +680,53 @@ mod tests {
         Plant::new(&Speaker::generic_male(), PlantParams::default()).unwrap()
     }
 
+    /// The air pushes the tongue in and back where nothing holds it, and settles: under the
+    /// largest pressure accepted (20 kPa, 25 times a speech lung pressure) the tongue at rest
+    /// moves, stays finite and comes to rest; 0 is the plant without air, bit for bit; a
+    /// non-finite pressure is taken as 0.
+    #[test]
+    fn the_air_moves_the_tongue_and_stays_stable() {
+        let rest = MotorCommand::rest(&Speaker::generic_male());
+        let run = |pa: f32, steps: usize| {
+            let mut p = plant();
+            p.set_air_pressure(pa);
+            for _ in 0..steps {
+                p.step(&rest);
+            }
+            p
+        };
+        let still = run(0.0, 2000);
+        let none = {
+            let mut p = plant();
+            for _ in 0..2000 {
+                p.step(&rest);
+            }
+            p
+        };
+        assert_eq!(still.state(), none.state());
+        let nan = run(f32::NAN, 2000);
+        assert_eq!(nan.air_pressure_pa(), 0.0);
+        assert_eq!(nan.state(), none.state());
+
+        let pushed = run(20_000.0, 2000);
+        assert_eq!(pushed.air_pressure_pa(), 20_000.0);
+        assert_eq!(pushed.fault(), None);
+        let moved = pushed
+            .nodes_mm()
+            .iter()
+            .zip(none.nodes_mm())
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0f32, f32::max);
+        assert!(moved > 0.5, "20 kPa moved the tongue {moved} mm");
+        let speed = pushed
+            .state()
+            .v
+            .iter()
+            .map(|v| v[0].hypot(v[1]))
+            .fold(0.0f32, f32::max);
+        assert!(speed < 0.5, "still moving at {speed} mm/s after 2 s");
+    }
+
     #[test]
     fn a_non_finite_state_rolls_back_silences_and_flags() {
         let mut p = plant();
