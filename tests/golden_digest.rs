@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0x63de_269d_998d_3677),
-    ("ani", 8_012, 0x1e80_cf69_e42c_c662),
-    ("aʃa", 10_344, 0x777f_9326_7323_f646),
+    ("aka", 10_219, 0x5b8d_1b7d_74c9_75e6),
+    ("ani", 8_012, 0x2d63_2d0e_200a_d623),
+    ("aʃa", 10_344, 0x733d_21a2_42a2_b142),
 ];
 
 #[test]

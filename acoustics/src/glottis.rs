@@ -84,6 +84,7 @@ impl Default for GlottisParams {
             aspiration: SourceParams {
                 efficiency: 0.001,
                 critical_reynolds: 1800.0,
+                dynamic_fraction: 0.1,
             },
         }
     }
@@ -143,6 +144,10 @@ impl GlottisParams {
         }
         if !(self.aspiration.efficiency.is_finite() && self.aspiration.efficiency >= 0.0) {
             return Err(GlottisError::Parameter("aspiration.efficiency"));
+        }
+        let fraction = self.aspiration.dynamic_fraction;
+        if !(fraction.is_finite() && (0.0..=1.0).contains(&fraction)) {
+            return Err(GlottisError::Parameter("aspiration.dynamic_fraction"));
         }
         if !pos(self.aspiration.critical_reynolds) {
             return Err(GlottisError::Parameter("aspiration.critical_reynolds"));

@@ -15,16 +15,27 @@
 //! `Re_c ≈ 1800`): `gate = max(0, 1 − (Re_c/Re)²)`, where for a round constriction
 //! `Re = u·d/ν = 2|U| / (ν sqrt(πA))` and `ν = μ/ρ`.
 //!
-//! The source is a pressure in series with the flow at the junction where it is injected. The
-//! obstacle source at the teeth that dominates sibilants is some 20 dB more efficient than the
-//! diffuse source of a free jet (Shadle 1985), which is why the frication and aspiration
-//! coefficients differ.
+//! The source is a pressure in series with the flow at the junction where it is injected.
 //!
-//! **Sources.** A [`Turbulence`] is one such source (the frication source downstream of the
-//! narrowest supraglottal constriction, the aspiration source at the glottis): its law, its
-//! spectrum and its seed, fixed at construction. What changes is a [`TurbulenceState`]: the
-//! amplitude, which follows the flow at the voice's sub-rate ([`Turbulence::drive`]), and the
-//! noise drawn from it once per audio sample ([`TurbulenceState::sample`]).
+//! **Place and type of the frication source** ([`FricationParams::site`], [`Obstruction`]),
+//! after Shadle (1985, 1990) and the noise sources of VocalTractLab (Birkholz 2007): the jet of a
+//! constriction behind the upper incisors (and within a few centimetres of them: [s ʃ]) strikes
+//! them, and the source is an *obstacle* source there, some 20 dB more efficient than a wall's
+//! (Shadle's obstacle against her wall configurations: `K` 4 against 0.4), its spectrum a broad
+//! peak whose corner follows the jet, `f = St·u/D` (a Strouhal number over the constriction's
+//! equivalent diameter: the faster, narrower jet of [s] puts it higher than [ʃ]'s). A labial
+//! constriction blows into the open air, its source at the lip exit; any other jet meets the
+//! wall a centimetre downstream of the constriction's exit. Wall and aspiration sources have a
+//! fixed corner ([`Shaper`]). The source's place moves with the constriction at each of the
+//! voice's coefficient refreshes, and its amplitude follows the flow there, so that the noise
+//! starts as the constriction narrows.
+//!
+//! **Sources.** A [`Turbulence`] is one source with a fixed law (the aspiration source at the
+//! glottis), a [`Frication`] the frication source with the law of what its jet strikes: law,
+//! spectrum and seed fixed at construction. What changes is a [`TurbulenceState`]: the
+//! amplitude (and, for an obstacle, the spectrum's corner), which follows the flow at the
+//! voice's sub-rate ([`Turbulence::drive`], [`Frication::drive`]), and the noise drawn from it
+//! once per audio sample ([`TurbulenceState::sample`]).
 
 /// A xorshift32 generator (Marsaglia 2003): fast, tiny, deterministic on every target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,6 +100,12 @@ impl Shaper {
         }
     }
 
+    /// Moves the corner to `cutoff_hz` at `sample_rate_hz`, keeping the filter's state.
+    #[inline]
+    pub fn set_corner(&mut self, cutoff_hz: f32, sample_rate_hz: f32) {
+        self.k = 1.0 - libm::expf(-2.0 * core::f32::consts::PI * cutoff_hz / sample_rate_hz);
+    }
+
     /// Filters one sample.
     #[inline]
     pub fn process(&mut self, x: f32) -> f32 {
@@ -111,6 +128,10 @@ pub struct SourceParams {
     pub efficiency: f32,
     /// Critical Reynolds number below which the source is silent. Default 1800.
     pub critical_reynolds: f32,
+    /// Largest source pressure as a fraction of the jet's dynamic pressure `ρu²/2`: turbulent
+    /// fluctuations are a fraction of the mean flow's (0.1 for a free jet or a wall; an
+    /// obstacle's fluctuating drag per unit area, its rms drag coefficient, is larger).
+    pub dynamic_fraction: f32,
 }
 
 /// Amplitude (dyn/cm², before multiplying by unit noise) of a turbulence source for flow
@@ -121,8 +142,8 @@ pub struct SourceParams {
 /// Two physical bounds keep the law sane where it would extrapolate: the jet is no faster than
 /// `max_velocity_cm_s` (the Bernoulli velocity of the driving pressure, `sqrt(2ΔP/ρ)`: a flow
 /// still passing a constriction that has just closed is not a jet), and the source pressure is
-/// no larger than a tenth of the jet's dynamic pressure `ρu²/2` (turbulent fluctuations are a
-/// fraction of the mean velocity).
+/// no larger than a fraction of the jet's dynamic pressure `ρu²/2` (turbulent fluctuations are a
+/// fraction of the mean velocity; [`SourceParams::dynamic_fraction`]).
 #[inline]
 pub fn source_amplitude(
     params: &SourceParams,
@@ -145,8 +166,8 @@ pub fn source_amplitude(
     // |U|³ / A^2.5 = (|U|/A)³ sqrt(A).
     let vel = (u / a).min(max_velocity_cm_s);
     let p = params.efficiency * density_over_c * vel * vel * vel * sqrt_a * gate;
-    // ρ/c · c = ρ: a tenth of ρu²/2.
-    let dynamic = 0.05 * density_over_c * DYNAMIC_SOUND_SPEED * vel * vel;
+    // ρ/c · c = ρ: a fraction of ρu²/2.
+    let dynamic = 0.5 * params.dynamic_fraction * density_over_c * DYNAMIC_SOUND_SPEED * vel * vel;
     p.min(dynamic)
 }
 
@@ -220,6 +241,230 @@ impl Turbulence {
             self.air.kinematic_viscosity,
             max_velocity_cm_s,
         );
+    }
+}
+
+/// What the jet of a supraglottal constriction strikes: it sets the frication source's place,
+/// strength and spectrum (Shadle 1985, "The acoustics of fricative consonants", MIT RLE TR 506;
+/// Shadle 1990, "Articulatory-acoustic relationships in fricative consonants", in Hardcastle &
+/// Marchal, *Speech Production and Speech Modelling*; the noise sources of Birkholz 2007,
+/// "Articulatory synthesis of singing" / VocalTractLab, which put the sibilants' source at the
+/// teeth and the others' at the constriction's exit or the lips).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Obstruction {
+    /// An obstacle across the jet, the upper incisors for [s ʃ]: the jet's eddies strike it
+    /// and radiate a dipole source some 20 dB stronger than the jet alone (Shadle 1985, her
+    /// "obstacle" configurations), with a broad spectral peak whose frequency scales with the
+    /// jet velocity over its width (a Strouhal number, [`FricationParams::strouhal`]).
+    Obstacle,
+    /// A wall along the jet, or the open air beyond the lips: a weaker, spectrally flatter
+    /// source ([f v], and any constriction too far behind the teeth for its jet to reach them).
+    Wall,
+}
+
+/// Where the frication source sits and what the jet strikes there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// What the jet strikes.
+    pub obstruction: Obstruction,
+    /// Distance of the source from the glottis, cm (a junction of the tube, where the source is
+    /// a series pressure).
+    pub position_cm: f32,
+}
+
+/// Parameters of the frication source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FricationParams {
+    /// The law of the obstacle source ([`Obstruction::Obstacle`]). Default `K` = 4, 20 dB
+    /// above the wall's (Shadle 1985), and no more than 0.3 of the jet's dynamic pressure.
+    pub obstacle: SourceParams,
+    /// The law of the wall source ([`Obstruction::Wall`]). Default `K` = 0.4, no more than 0.1
+    /// of the jet's dynamic pressure.
+    pub wall: SourceParams,
+    /// Strouhal number of the obstacle source's spectral corner, `f = St · u / D` with `u` the
+    /// jet velocity and `D = sqrt(4A/π)` the constriction's equivalent diameter. Default 0.5.
+    pub strouhal: f32,
+    /// Farthest a constriction's exit may lie behind the upper incisors for its jet to strike
+    /// them, cm. Default 3.5 (the postalveolar constriction of [ʃ] is 2–3 cm behind them).
+    pub obstacle_reach_cm: f32,
+    /// How far downstream of the constriction's exit a wall source sits, cm. Default 1.0 (the
+    /// jet reattaches to the wall about a centimetre on).
+    pub wall_offset_cm: f32,
+}
+
+impl Default for FricationParams {
+    fn default() -> Self {
+        FricationParams {
+            obstacle: SourceParams {
+                efficiency: 4.0,
+                critical_reynolds: 1800.0,
+                dynamic_fraction: 0.3,
+            },
+            wall: SourceParams {
+                efficiency: 0.4,
+                critical_reynolds: 1800.0,
+                dynamic_fraction: 0.1,
+            },
+            strouhal: 0.5,
+            obstacle_reach_cm: 3.5,
+            wall_offset_cm: 1.0,
+        }
+    }
+}
+
+impl FricationParams {
+    /// Checks every parameter; the error names the first out of range.
+    pub fn validate(&self) -> Result<(), &'static str> {
+        let ok = |x: f32| x.is_finite() && x >= 0.0;
+        let checks = [
+            (
+                ok(self.obstacle.efficiency),
+                "frication.obstacle.efficiency",
+            ),
+            (
+                ok(self.obstacle.critical_reynolds) && self.obstacle.critical_reynolds > 0.0,
+                "frication.obstacle.critical_reynolds",
+            ),
+            (
+                ok(self.obstacle.dynamic_fraction) && self.obstacle.dynamic_fraction <= 1.0,
+                "frication.obstacle.dynamic_fraction",
+            ),
+            (ok(self.wall.efficiency), "frication.wall.efficiency"),
+            (
+                ok(self.wall.dynamic_fraction) && self.wall.dynamic_fraction <= 1.0,
+                "frication.wall.dynamic_fraction",
+            ),
+            (
+                ok(self.wall.critical_reynolds) && self.wall.critical_reynolds > 0.0,
+                "frication.wall.critical_reynolds",
+            ),
+            (
+                ok(self.strouhal) && self.strouhal > 0.0 && self.strouhal <= 10.0,
+                "frication.strouhal",
+            ),
+            (
+                ok(self.obstacle_reach_cm) && self.obstacle_reach_cm <= 10.0,
+                "frication.obstacle_reach_cm",
+            ),
+            (
+                ok(self.wall_offset_cm) && self.wall_offset_cm <= 5.0,
+                "frication.wall_offset_cm",
+            ),
+        ];
+        match checks.iter().find(|(good, _)| !good) {
+            Some((_, name)) => Err(name),
+            None => Ok(()),
+        }
+    }
+
+    /// The source's site for a constriction whose exit (where its jet forms) is `exit_cm` from
+    /// the glottis, in a tract of `length_cm` whose upper incisors are `incisors_cm` from the
+    /// glottis (if known). A jet that leaves a constriction behind the incisors and within
+    /// [`FricationParams::obstacle_reach_cm`] of them strikes them; a constriction at or in front
+    /// of them (the lips) blows into the open air, its source at the lip exit; any other jet
+    /// meets the wall [`FricationParams::wall_offset_cm`] downstream.
+    pub fn site(&self, exit_cm: f32, incisors_cm: Option<f32>, length_cm: f32) -> Site {
+        match incisors_cm {
+            Some(teeth) if exit_cm < teeth && teeth - exit_cm <= self.obstacle_reach_cm => Site {
+                obstruction: Obstruction::Obstacle,
+                position_cm: teeth,
+            },
+            Some(teeth) if exit_cm >= teeth => Site {
+                obstruction: Obstruction::Wall,
+                position_cm: length_cm,
+            },
+            _ => Site {
+                obstruction: Obstruction::Wall,
+                position_cm: (exit_cm + self.wall_offset_cm).min(length_cm),
+            },
+        }
+    }
+}
+
+/// The frication source: a [`TurbulenceState`] driven by the law of what the jet strikes
+/// ([`Obstruction`]), its spectrum's corner following the jet for an obstacle and fixed for a
+/// wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frication {
+    params: FricationParams,
+    air: JetAir,
+    wall_cutoff_hz: f32,
+    sample_rate_hz: f32,
+    rest: TurbulenceState,
+}
+
+impl Frication {
+    /// A frication source with `params` in `air`, a wall source's spectrum cornered at
+    /// `wall_cutoff_hz`, at `sample_rate_hz`, its generator seeded with `seed`.
+    pub fn new(
+        params: FricationParams,
+        air: JetAir,
+        wall_cutoff_hz: f32,
+        sample_rate_hz: f32,
+        seed: u32,
+    ) -> Self {
+        Frication {
+            params,
+            air,
+            wall_cutoff_hz,
+            sample_rate_hz,
+            rest: TurbulenceState {
+                white: WhiteNoise::new(seed),
+                shaper: Shaper::new(wall_cutoff_hz, sample_rate_hz),
+                amplitude_dyn_cm2: 0.0,
+                pressure_dyn_cm2: 0.0,
+            },
+        }
+    }
+
+    /// The state at rest: silent, the generator at its seed, the shaper empty.
+    pub fn rest(&self) -> TurbulenceState {
+        self.rest
+    }
+
+    /// The spectral corner of the source, Hz, for a jet of `velocity_cm_s` from a
+    /// constriction of `area_cm2` striking `obstruction`: `St · u / D` for an obstacle (kept
+    /// between 1 kHz and 0.45 of the sample rate), the fixed wall corner for a wall.
+    pub fn corner_hz(&self, obstruction: Obstruction, velocity_cm_s: f32, area_cm2: f32) -> f32 {
+        match obstruction {
+            Obstruction::Obstacle => {
+                // D = sqrt(4A/π).
+                let d = core::f32::consts::FRAC_2_SQRT_PI * libm::sqrtf(area_cm2.max(1e-4));
+                (self.params.strouhal * velocity_cm_s / d).clamp(1000.0, 0.45 * self.sample_rate_hz)
+            }
+            Obstruction::Wall => self.wall_cutoff_hz,
+        }
+    }
+
+    /// Sets the source's amplitude and spectrum from the flow `flow_cm3_s` through the
+    /// constriction of `area_cm2` whose jet strikes `obstruction`, the jet no faster than
+    /// `max_velocity_cm_s`.
+    #[inline]
+    pub fn drive(
+        &self,
+        state: &mut TurbulenceState,
+        obstruction: Obstruction,
+        flow_cm3_s: f32,
+        area_cm2: f32,
+        max_velocity_cm_s: f32,
+    ) {
+        let law = match obstruction {
+            Obstruction::Obstacle => &self.params.obstacle,
+            Obstruction::Wall => &self.params.wall,
+        };
+        state.amplitude_dyn_cm2 = source_amplitude(
+            law,
+            flow_cm3_s,
+            area_cm2,
+            self.air.density_over_c,
+            self.air.kinematic_viscosity,
+            max_velocity_cm_s,
+        );
+        if state.amplitude_dyn_cm2 > 0.0 {
+            let u = (flow_cm3_s.abs() / area_cm2.max(1e-4)).min(max_velocity_cm_s);
+            let corner = self.corner_hz(obstruction, u, area_cm2);
+            state.shaper.set_corner(corner, self.sample_rate_hz);
+        }
     }
 }
 
@@ -318,6 +563,7 @@ mod tests {
         let law = SourceParams {
             efficiency: 0.05,
             critical_reynolds: 1800.0,
+            dynamic_fraction: 0.1,
         };
         let air = JetAir {
             density_over_c: 1.14e-3 / 35_000.0,
@@ -358,6 +604,7 @@ mod tests {
         let p = SourceParams {
             efficiency: 0.05,
             critical_reynolds: 1800.0,
+            dynamic_fraction: 0.1,
         };
         let roc = 1.14e-3 / 35_000.0;
         let nu = 1.86e-4 / 1.14e-3;
@@ -380,5 +627,76 @@ mod tests {
             source_amplitude(&p, -400.0, 0.1, roc, nu, 1e5),
             source_amplitude(&p, 400.0, 0.1, roc, nu, 1e5)
         );
+    }
+
+    fn air() -> JetAir {
+        JetAir {
+            density_over_c: 1.14e-3 / 35_000.0,
+            kinematic_viscosity: 1.86e-4 / 1.14e-3,
+        }
+    }
+
+    #[test]
+    fn the_jet_strikes_the_incisors_from_behind_them_and_the_open_air_from_the_lips() {
+        let p = FricationParams::default();
+        // An alveolar or postalveolar constriction 1–3 cm behind incisors 16 cm from the
+        // glottis: an obstacle source at the incisors.
+        for exit in [13.0, 15.0] {
+            let site = p.site(exit, Some(16.0), 17.0);
+            assert_eq!(site.obstruction, Obstruction::Obstacle, "exit {exit}");
+            assert_eq!(site.position_cm, 16.0);
+        }
+        // A velar constriction 6 cm behind them: a wall source a centimetre downstream.
+        let velar = p.site(10.0, Some(16.0), 17.0);
+        assert_eq!(velar.obstruction, Obstruction::Wall);
+        assert!((velar.position_cm - 11.0).abs() < 1e-6);
+        // A labial constriction, in front of the incisors: a wall source at the lip exit.
+        let labial = p.site(16.5, Some(16.0), 17.0);
+        assert_eq!(
+            labial,
+            Site {
+                obstruction: Obstruction::Wall,
+                position_cm: 17.0
+            }
+        );
+        // Incisors not known: a wall source downstream of the exit, never past the lips.
+        assert_eq!(p.site(16.5, None, 17.0).position_cm, 17.0);
+        assert_eq!(p.site(14.0, None, 17.0).obstruction, Obstruction::Wall);
+    }
+
+    #[test]
+    fn an_obstacle_is_louder_than_a_wall_and_its_spectrum_follows_the_jet() {
+        let p = FricationParams::default();
+        let f = Frication::new(p, air(), 5000.0, 44_100.0, 3);
+        let (mut obstacle, mut wall) = (f.rest(), f.rest());
+        f.drive(&mut obstacle, Obstruction::Obstacle, 300.0, 0.1, 1e5);
+        f.drive(&mut wall, Obstruction::Wall, 300.0, 0.1, 1e5);
+        let db = 20.0 * libm::log10f(obstacle.amplitude_dyn_cm2() / wall.amplitude_dyn_cm2());
+        assert!(db > 19.9, "obstacle re wall {db} dB");
+        // A faster jet through a narrower constriction puts the obstacle's corner higher
+        // ([s] above [ʃ]); the wall's stays where it is.
+        let s = f.corner_hz(Obstruction::Obstacle, 5000.0, 0.05);
+        let sh = f.corner_hz(Obstruction::Obstacle, 2600.0, 0.12);
+        assert!(s > 1.5 * sh, "[s] {s} Hz, [ʃ] {sh} Hz");
+        assert_eq!(f.corner_hz(Obstruction::Wall, 5000.0, 0.05), 5000.0);
+        assert_eq!(f.corner_hz(Obstruction::Wall, 2600.0, 0.12), 5000.0);
+        // Within the band the sample rate allows.
+        assert!(f.corner_hz(Obstruction::Obstacle, 1e6, 1e-4) <= 0.45 * 44_100.0);
+        // Bounded by the jet's dynamic pressure: a fraction of ρu²/2.
+        f.drive(&mut obstacle, Obstruction::Obstacle, 3000.0, 0.1, 1e5);
+        let u = 3000.0 / 0.1;
+        let q = 0.5 * 1.14e-3 * u * u;
+        assert!(obstacle.amplitude_dyn_cm2() <= 1.0001 * p.obstacle.dynamic_fraction * q);
+    }
+
+    #[test]
+    fn out_of_range_frication_parameters_are_named() {
+        let mut p = FricationParams::default();
+        assert_eq!(p.validate(), Ok(()));
+        p.strouhal = f32::NAN;
+        assert_eq!(p.validate(), Err("frication.strouhal"));
+        let mut p = FricationParams::default();
+        p.wall.dynamic_fraction = 2.0;
+        assert_eq!(p.validate(), Err("frication.wall.dynamic_fraction"));
     }
 }

@@ -9,8 +9,9 @@
 //! 2. the glottal area follows the phonation command ([`glottis`](crate::glottis)); the glottal
 //!    flow is driven by the pressure across it;
 //! 3. turbulence noise is injected downstream of the narrowest supraglottal constriction
-//!    (frication) and at the glottis (aspiration), with a strength set by the local flow
-//!    ([`noise`](crate::noise));
+//!    (frication: at the upper incisors when the jet strikes them, at the lip exit for a labial
+//!    constriction, on the wall a centimetre on otherwise) and at the glottis (aspiration), with
+//!    a strength set by the local flow ([`noise`](crate::noise));
 //! 4. the tube runs at an internal rate of `k` times the audio rate (`k = ⌈64 kHz / fs⌉`) to
 //!    satisfy its Courant limit with sections of about 0.4–0.55 cm;
 //! 5. the lips and nostrils radiate through piston loads, and the output is the far-field sound
@@ -44,7 +45,7 @@ mod ramps;
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
 use crate::glottis::{FlowConstants, GlottisCoefficients, GlottisParams, GlottisState};
 use crate::nasal::NasalTract;
-use crate::noise::{JetAir, SourceParams, Turbulence, TurbulenceState};
+use crate::noise::{Frication, FricationParams, JetAir, Obstruction, Turbulence, TurbulenceState};
 use crate::port::{Port, PortPlace};
 use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
@@ -86,14 +87,12 @@ pub struct VoiceParams {
     pub glottis: GlottisParams,
     /// How the glottal flow is obtained. Default [`SourceMode::Aerodynamic`].
     pub source: SourceMode,
-    /// The frication source at the narrowest supraglottal constriction.
-    pub frication: SourceParams,
-    /// Corner frequency of the turbulence noise spectrum, Hz. Default 5000 (see
-    /// [`Shaper`](crate::noise::Shaper)).
+    /// The frication source of the narrowest supraglottal constriction: where it sits, its
+    /// law and spectrum by what the jet strikes ([`FricationParams`]).
+    pub frication: FricationParams,
+    /// Corner frequency of the aspiration and wall sources' noise spectrum, Hz. Default 5000
+    /// (see [`Shaper`](crate::noise::Shaper)).
     pub noise_cutoff_hz: f32,
-    /// How far downstream of the constriction the frication source sits, cm. Default 1.0:
-    /// the jet meets an obstacle (teeth, lips) about a centimetre on (Shadle 1985).
-    pub frication_offset_cm: f32,
     /// The nasal tract (speaker data).
     pub nasal: NasalTract,
     /// The shortest oral tract the voice will be given, cm; sets the internal section count.
@@ -131,12 +130,8 @@ impl Default for VoiceParams {
             loss_reference_hz: 1000.0,
             glottis: GlottisParams::default(),
             source: SourceMode::Aerodynamic,
-            frication: SourceParams {
-                efficiency: 0.05,
-                critical_reynolds: 1800.0,
-            },
+            frication: FricationParams::default(),
             noise_cutoff_hz: 5000.0,
-            frication_offset_cm: 1.0,
             nasal: NasalTract::generic_male(),
             min_tract_length_cm: 14.0,
             max_oral_sections: 40,
@@ -231,6 +226,8 @@ struct Places {
     constriction_entry: usize,
     constriction_junction: usize,
     frication_junction: usize,
+    /// What the jet strikes at the frication source.
+    obstruction: Obstruction,
     port: PortPlace,
 }
 
@@ -240,6 +237,7 @@ impl Places {
         constriction_entry: 1,
         constriction_junction: 1,
         frication_junction: 1,
+        obstruction: Obstruction::Wall,
         port: PortPlace::START,
     };
 }
@@ -272,7 +270,7 @@ struct Derived {
     rho: f32,
     mu8pi: f32,
     /// The frication source at the narrowest supraglottal constriction.
-    frication: Turbulence,
+    frication: Frication,
     /// The aspiration source at the glottis.
     aspiration: Turbulence,
 }
@@ -428,23 +426,12 @@ impl VoiceParams {
         self.glottis
             .validate()
             .map_err(|_| VoiceError::Parameter("glottis"))?;
-        check(
-            self.frication.efficiency.is_finite() && self.frication.efficiency >= 0.0,
-            "frication.efficiency",
-        )?;
-        check(
-            pos(self.frication.critical_reynolds as f64),
-            "frication.critical_reynolds",
-        )?;
+        self.frication.validate().map_err(VoiceError::Parameter)?;
         check(
             self.noise_cutoff_hz.is_finite()
                 && self.noise_cutoff_hz >= 100.0
                 && self.noise_cutoff_hz < 0.5 * self.sample_rate_hz as f32,
             "noise_cutoff_hz",
-        )?;
-        check(
-            self.frication_offset_cm.is_finite() && (0.0..=5.0).contains(&self.frication_offset_cm),
-            "frication_offset_cm",
         )?;
         check(
             pos(self.min_tract_length_cm as f64) && self.min_tract_length_cm <= 30.0,
@@ -544,7 +531,7 @@ impl VoiceParams {
             far_field: far_field_gain(&self.air, self.listening_distance_cm as f64) as f32,
             rho: rho as f32,
             mu8pi: (8.0 * core::f64::consts::PI * self.air.viscosity_dyn_s_cm2) as f32,
-            frication: Turbulence::new(self.frication, jet, self.noise_cutoff_hz, fs32, self.seed),
+            frication: Frication::new(self.frication, jet, self.noise_cutoff_hz, fs32, self.seed),
             aspiration: Turbulence::new(
                 self.glottis.aspiration,
                 jet,
@@ -770,7 +757,7 @@ impl Voice {
                 &mut self.tract.geo,
             );
         }
-        let constriction_area = self.place_constriction(dx);
+        let constriction_area = self.place_constriction(dx, tract);
         self.place_port(dx);
         let lip_area = tract.areas_cm2()[tract.len() - 1];
         self.tract.aim(
@@ -793,12 +780,12 @@ impl Voice {
         self.state.refresh_countdown = 0;
     }
 
-    /// Finds the target's narrowest supraglottal junction and the frication source's place
-    /// downstream of it, for grid sections of `dx` cm; returns the constriction's area, cm².
-    fn place_constriction(&mut self, dx: f32) -> f32 {
+    /// Finds the target's narrowest supraglottal junction and the frication source's site
+    /// downstream of it ([`FricationParams::site`]), for grid sections of `dx` cm; returns the
+    /// constriction's area, cm².
+    fn place_constriction(&mut self, dx: f32, tract: &AreaFunction) -> f32 {
         // The narrowest supraglottal junction; where several are (nearly) as narrow, the most
-        // downstream one, the exit of the constriction, where the jet forms. The frication
-        // source sits downstream of it.
+        // downstream one, the exit of the constriction, where the jet forms.
         let n = self.d.layout.oral;
         let kin = &self.tract.geo.kinetic;
         let kmax = kin[1..=n].iter().fold(0.0f32, |m, &k| m.max(k));
@@ -814,9 +801,18 @@ impl Voice {
         }
         self.pending.constriction_entry = entry.max(1);
         let a_c = libm::sqrtf(0.5 * self.d.rho / self.tract.geo.kinetic[jc]);
-        let offset = libm::roundf(self.params.frication_offset_cm / dx) as usize;
         self.pending.constriction_junction = jc;
-        self.pending.frication_junction = (jc + offset).min(n);
+        // The grid spans the tract at `dx` per section: a place along the tract, scaled to it.
+        let grid_cm = n as f32 * dx;
+        let scale = grid_cm / tract.total_length_cm();
+        let site = self.params.frication.site(
+            jc as f32 * dx,
+            tract.incisors_cm().map(|x| x * scale),
+            grid_cm,
+        );
+        self.pending.frication_junction =
+            (libm::roundf(site.position_cm / dx) as usize).clamp(jc.min(n), n);
+        self.pending.obstruction = site.obstruction;
         a_c
     }
 
@@ -1012,6 +1008,7 @@ impl Voice {
         let jc = o + self.coef.places.constriction_junction;
         self.d.frication.drive(
             &mut s.frication,
+            self.coef.places.obstruction,
             self.net.flow(jc),
             self.tract.constriction_area.cur,
             jet_max,

@@ -102,6 +102,9 @@ pub struct AreaFunction {
     area_cm2: [f32; MAX_SECTIONS],
     length_cm: [f32; MAX_SECTIONS],
     nasal_coupling_cm2: f32,
+    /// How many sections at the lip end are the lip tube, in front of the upper incisors
+    /// (0: not known).
+    lip_sections: usize,
 }
 
 fn check_section(index: usize, area_cm2: f32, length_cm: f32) -> Result<(), AreaError> {
@@ -149,6 +152,7 @@ impl AreaFunction {
             area_cm2: [0.0; MAX_SECTIONS],
             length_cm: [0.0; MAX_SECTIONS],
             nasal_coupling_cm2,
+            lip_sections: 0,
         };
         for (i, (&a, &l)) in areas_cm2.iter().zip(lengths_cm).enumerate() {
             check_section(i, a, l)?;
@@ -194,6 +198,7 @@ impl AreaFunction {
             area_cm2: [0.0; MAX_SECTIONS],
             length_cm: [0.0; MAX_SECTIONS],
             nasal_coupling_cm2: 0.0,
+            lip_sections: 0,
         };
         af.area_cm2[..35].fill(3.0);
         af.length_cm[..35].fill(0.5);
@@ -251,6 +256,33 @@ impl AreaFunction {
         self.area_cm2[index] = area_cm2;
         self.length_cm[index] = length_cm;
         Ok(())
+    }
+
+    /// Marks the last `count` sections as the lip tube, the sections in front of the upper
+    /// incisor edge (0: not known, the default of every constructor). Returns `false`, and
+    /// changes nothing, if `count` is more than the sections there are.
+    pub fn set_lip_sections(&mut self, count: usize) -> bool {
+        if count > self.len {
+            return false;
+        }
+        self.lip_sections = count;
+        true
+    }
+
+    /// How many sections at the lip end are the lip tube (0: not known).
+    #[inline]
+    pub fn lip_sections(&self) -> usize {
+        self.lip_sections
+    }
+
+    /// Distance from the glottis to the upper incisor edge (the start of the lip tube), cm, if
+    /// the lip tube is known ([`AreaFunction::set_lip_sections`]).
+    pub fn incisors_cm(&self) -> Option<f32> {
+        (self.lip_sections > 0).then(|| {
+            self.lengths_cm()[..self.len - self.lip_sections]
+                .iter()
+                .sum()
+        })
     }
 
     /// Total tract length from glottis to lips, cm.
@@ -324,6 +356,21 @@ mod tests {
                 count: MAX_SECTIONS + 1
             })
         );
+    }
+
+    #[test]
+    fn the_incisors_are_where_the_lip_tube_starts() {
+        let mut af = AreaFunction::from_sections(
+            &[1.0, 2.0, 0.1, 3.0, 3.0],
+            &[4.0, 6.0, 5.0, 0.5, 0.5],
+            0.0,
+        )
+        .unwrap();
+        assert_eq!(af.incisors_cm(), None);
+        assert!(!af.set_lip_sections(6));
+        assert_eq!(af.lip_sections(), 0);
+        assert!(af.set_lip_sections(2));
+        assert_eq!(af.incisors_cm(), Some(15.0));
     }
 
     #[test]

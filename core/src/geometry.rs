@@ -413,7 +413,9 @@ impl Geometry {
         }
         let n = self.sections();
         let port = art.velum.q.clamp(0.0, MAX_AREA_CM2);
-        if let Ok(af) = AreaFunction::from_sections(&areas[..n], &lengths[..n], port) {
+        if let Ok(mut af) = AreaFunction::from_sections(&areas[..n], &lengths[..n], port) {
+            // The voice puts the sibilants' noise source at the incisors.
+            af.set_lip_sections(self.p.lip_sections);
             *area = af;
         }
     }
@@ -616,6 +618,9 @@ mod tests {
         assert_eq!(*af.areas_cm2().last().unwrap(), 0.0);
         let lips: f32 = af.lengths_cm()[g.lines()..].iter().sum();
         assert!((lips - (g.lip_length_rest_mm() + 5.0) * 0.1).abs() < 1e-4);
+        // The area function knows where the incisors are: where the lip tube starts.
+        let incisors = af.incisors_cm().unwrap();
+        assert!((af.total_length_cm() - incisors - lips).abs() < 1e-4);
     }
 
     #[test]
