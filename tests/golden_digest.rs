@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0x5b8d_1b7d_74c9_75e6),
-    ("ani", 8_012, 0x2d63_2d0e_200a_d623),
-    ("aʃa", 10_344, 0x733d_21a2_42a2_b142),
+    ("aka", 10_219, 0xce68_aa58_73dd_465f),
+    ("ani", 8_012, 0x2543_b27f_1fe6_3945),
+    ("aʃa", 10_344, 0xed7d_5963_259b_ec65),
 ];
 
 #[test]

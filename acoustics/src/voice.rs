@@ -290,8 +290,20 @@ struct Coefficients {
     glottis: GlottisCoefficients,
     /// The lips' radiation load.
     lip_load: LoadCoefficients,
-    /// `1/(1 + β R_eq)` of the lip junction into its load.
-    lip_gain: f32,
+    /// Change of the lip load per internal step ([`Voice::refresh_lips`]).
+    lip_step: LipStep,
+}
+
+/// How the lips' load moves per internal step between two refreshes: from this refresh's lip
+/// area to the next's, so that lips closing into their load do not change it stepwise at each
+/// refresh (its history pressure and gain, stepping where the opening is a few mm², put a
+/// click into the radiated flow). The gain `1/(1 + β R_eq)` is taken at each step from the
+/// load's `R_eq` and the lip junction's `β` (which a closing lip junction moves step by step).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct LipStep {
+    a1: f32,
+    a2: f32,
+    r_eq: f32,
 }
 
 /// Every dynamic state of the voice but the tube's, which its [`Network`] keeps (with whether
@@ -565,7 +577,7 @@ impl Voice {
                     a2: 0.0,
                     r_eq: 0.0,
                 },
-                lip_gain: 0.0,
+                lip_step: LipStep::default(),
             },
             state: State::rest(&d),
             fresh: true,
@@ -954,14 +966,19 @@ impl Voice {
         }
     }
 
-    /// The lips' radiation load at the current lip area.
+    /// The lips' radiation load at the current lip area, and its steps toward the load at the
+    /// next refresh's ([`LipStep`]).
     fn refresh_lips(&mut self) {
-        let lip = self
-            .d
-            .load
-            .coefficients(self.tract.lip_area.cur, self.d.sc.dt);
-        self.coef.lip_load = lip;
-        self.coef.lip_gain = self.net.load_gain(self.d.layout.lips(), lip.r_eq);
+        let dt = self.d.sc.dt;
+        let now = self.d.load.coefficients(self.tract.lip_area.cur, dt);
+        let next = self.d.load.coefficients(self.tract.lip_area.next(), dt);
+        let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
+        self.coef.lip_load = now;
+        self.coef.lip_step = LipStep {
+            a1: (next.a1 - now.a1) * per_step,
+            a2: (next.a2 - now.a2) * per_step,
+            r_eq: (next.r_eq - now.r_eq) * per_step,
+        };
     }
 
     /// The velopharyngeal port's junction at the current coupling area ([`Port::refresh`]).
@@ -1022,7 +1039,7 @@ impl Voice {
     #[inline(always)]
     fn substep<const AVX2: bool>(&mut self) {
         let d = &self.d;
-        let coef = &self.coef;
+        let coef = &mut self.coef;
         let net = &mut self.net;
         let s = &mut self.state;
         let active = net.active_nodes();
@@ -1059,9 +1076,16 @@ impl Voice {
         if p_frication != 0.0 {
             net.inject_series_pressure(ORAL_START + coef.places.frication_junction, p_frication);
         }
-        // Lips into the radiation load.
+        // Lips into the radiation load, which moves on one step, its gain at the lip
+        // junction's `β` of this step.
+        let step = coef.lip_step;
+        let load = &mut coef.lip_load;
+        load.a1 += step.a1;
+        load.a2 += step.a2;
+        load.r_eq += step.r_eq;
+        let gain = net.load_gain(d.layout.lips(), load.r_eq);
         let hist = s.lips.history(&coef.lip_load) + s.dither;
-        let ul = net.lip_flow_into_load(hist, coef.lip_gain);
+        let ul = net.lip_flow_into_load(hist, gain);
         s.lips.pass(&coef.lip_load, ul);
         let nasal = net.nasal_awake();
         let port = coef.places.port;

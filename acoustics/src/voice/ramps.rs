@@ -81,6 +81,11 @@ impl Scalar {
     fn advance(&mut self) {
         self.cur += self.inc;
     }
+    /// The value one step on.
+    #[inline]
+    pub(super) fn next(&self) -> f32 {
+        self.cur + self.inc
+    }
 }
 
 /// Smallest loss coefficient a junction ramps from or to (viscous in g/(s·cm⁴), kinetic in
