@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0xce68_aa58_73dd_465f),
-    ("ani", 8_012, 0x2543_b27f_1fe6_3945),
-    ("aʃa", 10_344, 0xed7d_5963_259b_ec65),
+    ("aka", 10_219, 0xc184_90d2_1636_d898),
+    ("ani", 8_012, 0xe6a9_c0fc_1505_7b86),
+    ("aʃa", 10_344, 0x277e_ef99_e85d_0848),
 ];
 
 #[test]

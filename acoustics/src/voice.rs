@@ -288,16 +288,15 @@ struct Coefficients {
     /// A closing constriction's junction ([`Voice::refresh_closing`]).
     closing: Narrowing,
     glottis: GlottisCoefficients,
-    /// The lips' radiation load.
-    lip_load: LoadCoefficients,
-    /// Change of the lip load per internal step ([`Voice::refresh_lips`]).
+    /// Change of the lips' radiation load per audio sample ([`Voice::refresh_lips`]); the
+    /// load itself moves in the state.
     lip_step: LipStep,
 }
 
-/// How the lips' load moves per internal step between two refreshes: from this refresh's lip
+/// How the lips' load moves per audio sample between two refreshes: from this refresh's lip
 /// area to the next's, so that lips closing into their load do not change it stepwise at each
 /// refresh (its history pressure and gain, stepping where the opening is a few mm², put a
-/// click into the radiated flow). The gain `1/(1 + β R_eq)` is taken at each step from the
+/// click into the radiated flow). The gain `1/(1 + β R_eq)` is taken each sample from the
 /// load's `R_eq` and the lip junction's `β` (which a closing lip junction moves step by step).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct LipStep {
@@ -315,6 +314,10 @@ struct State {
     aspiration: TurbulenceState,
     frication: TurbulenceState,
     lips: Outflow,
+    /// The lips' radiation load, moving by [`Coefficients::lip_step`] each audio sample.
+    lip_load: LoadCoefficients,
+    /// `1/(1 + β R_eq)` of the lip junction into that load, taken each audio sample.
+    lip_gain: f32,
     nostrils: Outflow,
     /// The radiated flow (lips plus nostrils) of the last sample, cm³/s.
     prev_out_flow: f32,
@@ -336,6 +339,12 @@ impl State {
             aspiration: d.aspiration.rest(),
             frication: d.frication.rest(),
             lips: Outflow::default(),
+            lip_load: LoadCoefficients {
+                a1: 0.0,
+                a2: 0.0,
+                r_eq: 0.0,
+            },
+            lip_gain: 0.0,
             nostrils: Outflow::default(),
             prev_out_flow: 0.0,
             dither: DITHER_DYN_CM2,
@@ -572,11 +581,6 @@ impl Voice {
                 junction_r: [0.0; MAX_JUNCTIONS],
                 closing: Narrowing::default(),
                 glottis: GlottisCoefficients::default(),
-                lip_load: LoadCoefficients {
-                    a1: 0.0,
-                    a2: 0.0,
-                    r_eq: 0.0,
-                },
                 lip_step: LipStep::default(),
             },
             state: State::rest(&d),
@@ -972,8 +976,8 @@ impl Voice {
         let dt = self.d.sc.dt;
         let now = self.d.load.coefficients(self.tract.lip_area.cur, dt);
         let next = self.d.load.coefficients(self.tract.lip_area.next(), dt);
-        let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
-        self.coef.lip_load = now;
+        let per_step = 1.0 / self.d.refresh_every as f32;
+        self.state.lip_load = now;
         self.coef.lip_step = LipStep {
             a1: (next.a1 - now.a1) * per_step,
             a2: (next.a2 - now.a2) * per_step,
@@ -1039,7 +1043,7 @@ impl Voice {
     #[inline(always)]
     fn substep<const AVX2: bool>(&mut self) {
         let d = &self.d;
-        let coef = &mut self.coef;
+        let coef = &self.coef;
         let net = &mut self.net;
         let s = &mut self.state;
         let active = net.active_nodes();
@@ -1076,17 +1080,10 @@ impl Voice {
         if p_frication != 0.0 {
             net.inject_series_pressure(ORAL_START + coef.places.frication_junction, p_frication);
         }
-        // Lips into the radiation load, which moves on one step, its gain at the lip
-        // junction's `β` of this step.
-        let step = coef.lip_step;
-        let load = &mut coef.lip_load;
-        load.a1 += step.a1;
-        load.a2 += step.a2;
-        load.r_eq += step.r_eq;
-        let gain = net.load_gain(d.layout.lips(), load.r_eq);
-        let hist = s.lips.history(&coef.lip_load) + s.dither;
-        let ul = net.lip_flow_into_load(hist, gain);
-        s.lips.pass(&coef.lip_load, ul);
+        // Lips into the radiation load (this sample's, [`Voice::sample`]).
+        let hist = s.lips.history(&s.lip_load) + s.dither;
+        let ul = net.lip_flow_into_load(hist, s.lip_gain);
+        s.lips.pass(&s.lip_load, ul);
         let nasal = net.nasal_awake();
         let port = coef.places.port;
         if nasal {
@@ -1190,6 +1187,14 @@ impl Voice {
         // The lungs, a pressure source (with a tiny dither against subnormal numbers).
         self.state.dither = -self.state.dither;
         self.net.set_lung_pressure(ph.lung.cur + self.state.dither);
+
+        // The lips' load moves on one sample, its gain at the lip junction's `β` now.
+        let s = &mut self.state;
+        let step = self.coef.lip_step;
+        s.lip_load.a1 += step.a1;
+        s.lip_load.a2 += step.a2;
+        s.lip_load.r_eq += step.r_eq;
+        s.lip_gain = self.net.load_gain(self.d.layout.lips(), s.lip_load.r_eq);
 
         // Turbulence noise, held over the internal steps of this sample.
         self.state.aspiration.sample();
