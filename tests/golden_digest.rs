@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0xc184_90d2_1636_d898),
-    ("ani", 8_012, 0xe6a9_c0fc_1505_7b86),
-    ("aʃa", 10_344, 0x277e_ef99_e85d_0848),
+    ("aka", 10_219, 0x45cc_2f9a_3dcf_0240),
+    ("ani", 8_012, 0x5a32_55f3_0dfd_6e81),
+    ("aʃa", 10_344, 0xf470_8b6f_f2b5_3358),
 ];
 
 #[test]

@@ -345,15 +345,15 @@ pub struct Network {
     nostrils: usize,
 }
 
-/// A junction whose coefficients move step by step between two refreshes (a closing
-/// constriction: see [`Network::narrow`]).
+/// A junction whose coefficients move step by step between two refreshes (a constriction that
+/// closes or opens: see [`Network::step_junction`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Narrowing {
+pub struct JunctionSteps {
     /// The junction.
     pub junction: usize,
     /// Change of its `α` per internal step.
     pub d_alpha: f32,
-    /// Change of its `β` per internal step; zero when it does not narrow.
+    /// Change of its `β` per internal step; zero when it does not move.
     pub d_beta: f32,
     /// Its resistance at the last refresh, g/(s·cm⁴): its steady drop in the shifted variables
     /// is this times `U_dc`.
@@ -526,6 +526,13 @@ impl Network {
         for (((a, b), &y), &r) in alpha.iter_mut().zip(beta.iter_mut()).zip(y).zip(r) {
             (*a, *b) = junction_coefficients(y, r, sc);
         }
+    }
+
+    /// Sets junction `j`'s coefficients `(α, β)` as they are.
+    #[inline]
+    pub fn set_junction_coefficients(&mut self, j: usize, alpha: f32, beta: f32) {
+        self.alpha[j] = alpha;
+        self.beta[j] = beta;
     }
 
     /// Junction `j`'s coefficients `(α, β)`.
@@ -713,11 +720,11 @@ impl Network {
         true
     }
 
-    /// Moves a narrowing junction's coefficients one internal step on, before the flow
-    /// half-step; returns what the shifted update is then off by, `U_dc (α loss + β R − 1)`,
+    /// Moves a closing or opening junction's coefficients one internal step on, before the
+    /// flow half-step; returns what the shifted update is then off by, `U_dc (α loss + β R − 1)`,
     /// to be put back after the sweep ([`Network::correct_flow`]).
     #[inline(always)]
-    pub fn narrow(&mut self, n: &Narrowing, sc: &StepConstants) -> f32 {
+    pub fn step_junction(&mut self, n: &JunctionSteps, sc: &StepConstants) -> f32 {
         let (a, b) = (&mut self.alpha[n.junction], &mut self.beta[n.junction]);
         *a += n.d_alpha;
         *b = (*b + n.d_beta).max(0.0);

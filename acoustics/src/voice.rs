@@ -24,7 +24,7 @@
 //! path, and the dynamic state, the tube's in its [`Network`] and the rest one `Copy` value that
 //! comes to rest in one assignment. A refresh is a sequence of named steps, each next to its
 //! physics: the ramps, the tract's junctions at the DC flow of the low-frequency model, a
-//! closing constriction's steps, the lip load, the velopharyngeal port ([`port`](crate::port)),
+//! closing or opening constriction's steps, the lip load, the velopharyngeal port ([`port`](crate::port)),
 //! the Courant hold, the folds' slow dynamics ([`glottis`](crate::glottis)) and the noise
 //! sources' amplitudes ([`noise`](crate::noise)).
 //!
@@ -49,7 +49,7 @@ use crate::noise::{Frication, FricationParams, JetAir, Obstruction, Turbulence, 
 use crate::port::{Port, PortPlace};
 use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
-    self, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Narrowing, Network,
+    self, ChainGeometry, JunctionSteps, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Network,
     ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
 };
 use ramps::{PhonationRamps, TractRamps, loss};
@@ -205,8 +205,8 @@ const RUNAWAY_PA: f32 = 1e5;
 
 /// Rate at which geometry-dependent coefficients, glottal amplitude and noise-source
 /// strengths are refreshed, Hz (every 32 samples at 44.1 kHz, 0.73 ms: about 11 times per
-/// period at f0 = 120 Hz, five or six times per 4 ms control frame; a closing constriction's
-/// coefficients are interpolated between refreshes step by step).
+/// period at f0 = 120 Hz, five or six times per 4 ms control frame; a closing or opening
+/// constriction's coefficients are interpolated between refreshes step by step).
 const REFRESH_RATE_HZ: f64 = 1378.125;
 
 /// Rate at which the yielding walls are updated, Hz (every 4 samples at 44.1 kHz). The walls'
@@ -285,8 +285,8 @@ struct Coefficients {
     /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
     /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
     junction_r: [f32; MAX_JUNCTIONS],
-    /// A closing constriction's junction ([`Voice::refresh_closing`]).
-    closing: Narrowing,
+    /// A closing or opening constriction's junction ([`Voice::refresh_constriction`]).
+    constriction: JunctionSteps,
     glottis: GlottisCoefficients,
     /// Change of the lips' radiation load per audio sample ([`Voice::refresh_lips`]); the
     /// load itself moves in the state.
@@ -297,7 +297,7 @@ struct Coefficients {
 /// area to the next's, so that lips closing into their load do not change it stepwise at each
 /// refresh (its history pressure and gain, stepping where the opening is a few mm², put a
 /// click into the radiated flow). The gain `1/(1 + β R_eq)` is taken each sample from the
-/// load's `R_eq` and the lip junction's `β` (which a closing lip junction moves step by step).
+/// load's `R_eq` and the lip junction's `β` (which a closing or opening lip junction moves step by step).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct LipStep {
     a1: f32,
@@ -579,7 +579,7 @@ impl Voice {
             coef: Coefficients {
                 places: Places::START,
                 junction_r: [0.0; MAX_JUNCTIONS],
-                closing: Narrowing::default(),
+                constriction: JunctionSteps::default(),
                 glottis: GlottisCoefficients::default(),
                 lip_step: LipStep::default(),
             },
@@ -864,8 +864,21 @@ impl Voice {
         // The oral nodes within the leapfrog's stability bound, the glottis and the port counted
         // where they attach.
         let glottis_gain = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
+        // An opening constriction is held at the β it reaches by the next refresh.
+        let steps = self.coef.constriction;
+        let (alpha, beta) = self.net.junction(steps.junction);
+        let opening = steps.d_beta > 0.0;
+        if opening {
+            let reach = steps.d_beta * (self.d.refresh_every * self.d.oversample) as f32;
+            self.net
+                .set_junction_coefficients(steps.junction, alpha, beta + reach);
+        }
         self.net
             .hold_oral_to_courant(glottis_gain, self.coef.places.port);
+        if opening {
+            self.net
+                .set_junction_coefficients(steps.junction, alpha, beta);
+        }
         self.refresh_glottis();
         self.refresh_noise();
     }
@@ -894,7 +907,7 @@ impl Voice {
         // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
         // the DC flow is spared it (in shifted variables; see the tube's module doc).
         self.net.set_dc_flow(udc, &self.coef.junction_r);
-        self.refresh_closing(udc);
+        self.refresh_constriction(udc);
     }
 
     /// The DC flow that sets the kinetic losses; returns the one the tract's resistances take
@@ -936,17 +949,18 @@ impl Voice {
         }
     }
 
-    /// A closing constriction's coefficients go from this refresh's to the next refresh's step
-    /// by step, not at once: the flow through it, inertial until the last moment, would
-    /// otherwise stop within one internal step at the refresh that closes it, and the radiated
-    /// pressure (the flow's derivative) would click. Only while the junction narrows (β
-    /// falls), so the compliances held to the stability bound for this refresh's β stay within
-    /// it.
-    fn refresh_closing(&mut self, udc: f32) {
+    /// A closing or opening constriction's coefficients go from this refresh's to the next
+    /// refresh's step by step, not at once: the flow through a closing one, inertial until the
+    /// last moment, would otherwise stop within one internal step at the refresh that closes
+    /// it, and at a release the flow would start in steps, one at each refresh, whose rate
+    /// (the refresh rate) the radiated pressure (the flow's derivative) would carry as a
+    /// spectral line. The nodes next to an opening junction are held to the stability bound
+    /// for the larger β it reaches by the next refresh ([`Voice::refresh`]).
+    fn refresh_constriction(&mut self, udc: f32) {
         let n = self.d.layout.oral;
         let sc = self.d.sc;
-        self.coef.closing.d_alpha = 0.0;
-        self.coef.closing.d_beta = 0.0;
+        self.coef.constriction.d_alpha = 0.0;
+        self.coef.constriction.d_beta = 0.0;
         let jc = self.coef.places.constriction_junction;
         let t = &self.tract;
         if t.refreshes_left > 0 && (1..=n).contains(&jc) {
@@ -958,9 +972,9 @@ impl Voice {
             );
             let j = ORAL_START + jc;
             let (alpha, beta) = self.net.junction(j);
-            if nb < beta {
+            if nb != beta {
                 let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
-                self.coef.closing = Narrowing {
+                self.coef.constriction = JunctionSteps {
                     junction: j,
                     d_alpha: (na - alpha) * per_step,
                     d_beta: (nb - beta) * per_step,
@@ -1050,10 +1064,10 @@ impl Voice {
 
         let ug_old = net.glottal_flow();
         let un_old = net.nostril_flow();
-        // A closing constriction's coefficients move step by step; what that puts off in the
-        // shifted update is put back after the sweep.
-        let closing = if coef.closing.d_beta != 0.0 {
-            Some(net.narrow(&coef.closing, &d.sc))
+        // A closing or opening constriction's coefficients move step by step; what that puts
+        // off in the shifted update is put back after the sweep.
+        let moved = if coef.constriction.d_beta != 0.0 {
+            Some(net.step_junction(&coef.constriction, &d.sc))
         } else {
             None
         };
@@ -1062,8 +1076,8 @@ impl Voice {
         unsafe {
             net.step_flows_in::<AVX2>(active)
         };
-        if let Some(error) = closing {
-            net.correct_flow(coef.closing.junction, error);
+        if let Some(error) = moved {
+            net.correct_flow(coef.constriction.junction, error);
         }
         // Glottis (or an imposed flow).
         let ug = match (self.flow_source, self.params.source) {
