@@ -24,8 +24,9 @@
 //! (Shadle's obstacle against her wall configurations: `K` 4 against 0.4), its spectrum a broad
 //! peak whose corner follows the jet, `f = St·u/D` (a Strouhal number over the constriction's
 //! equivalent diameter: the faster, narrower jet of [s] puts it higher than [ʃ]'s). A labial
-//! constriction blows into the open air, its source at the lip exit; any other jet meets the
-//! wall a centimetre downstream of the constriction's exit. Wall and aspiration sources have a
+//! constriction's source is at the lip exit, its jet across the upper incisors' edge striking
+//! the upper lip (an obstacle's efficiency, a flat spectrum); any other jet meets the wall a
+//! centimetre downstream of the constriction's exit. Wall, lip and aspiration sources have a
 //! fixed corner ([`Shaper`]). The source's place moves with the constriction at each of the
 //! voice's coefficient refreshes, and its amplitude follows the flow there, so that the noise
 //! starts as the constriction narrows.
@@ -257,9 +258,15 @@ pub enum Obstruction {
     /// "obstacle" configurations), with a broad spectral peak whose frequency scales with the
     /// jet velocity over its width (a Strouhal number, [`FricationParams::strouhal`]).
     Obstacle,
-    /// A wall along the jet, or the open air beyond the lips: a weaker, spectrally flatter
-    /// source ([f v], and any constriction too far behind the teeth for its jet to reach them).
+    /// A wall along the jet: a weaker, spectrally flatter source (any constriction too far
+    /// behind the teeth for its jet to reach them).
     Wall,
+    /// The lips: a labial or labiodental constriction, its source at the lip exit ([f v], and
+    /// the release of [p b]). The labiodental jet leaves across the edge of the upper incisors
+    /// and strikes the upper lip (Birkholz 2007 puts the labials' source at the lips): an
+    /// obstacle's efficiency ([`FricationParams::lips`]), with a flat spectrum, a wall's fixed
+    /// corner (Shadle 1985: [f]'s noise has no sibilant's peak).
+    Lips,
 }
 
 /// Where the frication source sits and what the jet strikes there.
@@ -281,12 +288,20 @@ pub struct FricationParams {
     /// The law of the wall source ([`Obstruction::Wall`]). Default `K` = 0.4, no more than 0.1
     /// of the jet's dynamic pressure.
     pub wall: SourceParams,
+    /// The law of the source at the lip exit ([`Obstruction::Lips`]). Default `K` = 4, an
+    /// obstacle's, no more than 0.1 of the jet's dynamic pressure (a free jet's).
+    pub lips: SourceParams,
     /// Strouhal number of the obstacle source's spectral corner, `f = St · u / D` with `u` the
     /// jet velocity and `D = sqrt(4A/π)` the constriction's equivalent diameter. Default 0.5.
     pub strouhal: f32,
     /// Farthest a constriction's exit may lie behind the upper incisors for its jet to strike
     /// them, cm. Default 3.5 (the postalveolar constriction of [ʃ] is 2–3 cm behind them).
     pub obstacle_reach_cm: f32,
+    /// How far in front of the upper incisors a constriction's exit must lie for it to be the
+    /// lips' ([`Obstruction::Lips`]), cm. Default 0.6: a labial or labiodental constriction
+    /// ends at the lip exit, 1–1.5 cm in front of the incisors, while a tongue-tip closure that
+    /// reaches the teeth ends within a few millimetres of them (a wall source at the lip exit).
+    pub lips_ahead_cm: f32,
     /// How far downstream of the constriction's exit a wall source sits, cm. Default 1.0 (the
     /// jet reattaches to the wall about a centimetre on).
     pub wall_offset_cm: f32,
@@ -305,8 +320,14 @@ impl Default for FricationParams {
                 critical_reynolds: 1800.0,
                 dynamic_fraction: 0.1,
             },
+            lips: SourceParams {
+                efficiency: 4.0,
+                critical_reynolds: 1800.0,
+                dynamic_fraction: 0.1,
+            },
             strouhal: 0.5,
             obstacle_reach_cm: 3.5,
+            lips_ahead_cm: 0.6,
             wall_offset_cm: 1.0,
         }
     }
@@ -330,6 +351,15 @@ impl FricationParams {
                 "frication.obstacle.dynamic_fraction",
             ),
             (ok(self.wall.efficiency), "frication.wall.efficiency"),
+            (ok(self.lips.efficiency), "frication.lips.efficiency"),
+            (
+                ok(self.lips.dynamic_fraction) && self.lips.dynamic_fraction <= 1.0,
+                "frication.lips.dynamic_fraction",
+            ),
+            (
+                ok(self.lips.critical_reynolds) && self.lips.critical_reynolds > 0.0,
+                "frication.lips.critical_reynolds",
+            ),
             (
                 ok(self.wall.dynamic_fraction) && self.wall.dynamic_fraction <= 1.0,
                 "frication.wall.dynamic_fraction",
@@ -347,6 +377,10 @@ impl FricationParams {
                 "frication.obstacle_reach_cm",
             ),
             (
+                ok(self.lips_ahead_cm) && self.lips_ahead_cm <= 5.0,
+                "frication.lips_ahead_cm",
+            ),
+            (
                 ok(self.wall_offset_cm) && self.wall_offset_cm <= 5.0,
                 "frication.wall_offset_cm",
             ),
@@ -360,14 +394,19 @@ impl FricationParams {
     /// The source's site for a constriction whose exit (where its jet forms) is `exit_cm` from
     /// the glottis, in a tract of `length_cm` whose upper incisors are `incisors_cm` from the
     /// glottis (if known). A jet that leaves a constriction behind the incisors and within
-    /// [`FricationParams::obstacle_reach_cm`] of them strikes them; a constriction at or in front
-    /// of them (the lips) blows into the open air, its source at the lip exit; any other jet
+    /// [`FricationParams::obstacle_reach_cm`] of them strikes them; one at least
+    /// [`FricationParams::lips_ahead_cm`] in front of them (the lips) has its source at the lip
+    /// exit ([`Obstruction::Lips`]), one ending at the teeth a wall source there; any other jet
     /// meets the wall [`FricationParams::wall_offset_cm`] downstream.
     pub fn site(&self, exit_cm: f32, incisors_cm: Option<f32>, length_cm: f32) -> Site {
         match incisors_cm {
             Some(teeth) if exit_cm < teeth && teeth - exit_cm <= self.obstacle_reach_cm => Site {
                 obstruction: Obstruction::Obstacle,
                 position_cm: teeth,
+            },
+            Some(teeth) if exit_cm >= teeth + self.lips_ahead_cm => Site {
+                obstruction: Obstruction::Lips,
+                position_cm: length_cm,
             },
             Some(teeth) if exit_cm >= teeth => Site {
                 obstruction: Obstruction::Wall,
@@ -432,7 +471,7 @@ impl Frication {
                 let d = core::f32::consts::FRAC_2_SQRT_PI * libm::sqrtf(area_cm2.max(1e-4));
                 (self.params.strouhal * velocity_cm_s / d).clamp(1000.0, 0.45 * self.sample_rate_hz)
             }
-            Obstruction::Wall => self.wall_cutoff_hz,
+            Obstruction::Wall | Obstruction::Lips => self.wall_cutoff_hz,
         }
     }
 
@@ -451,6 +490,7 @@ impl Frication {
         let law = match obstruction {
             Obstruction::Obstacle => &self.params.obstacle,
             Obstruction::Wall => &self.params.wall,
+            Obstruction::Lips => &self.params.lips,
         };
         state.amplitude_dyn_cm2 = source_amplitude(
             law,
@@ -650,12 +690,20 @@ mod tests {
         let velar = p.site(10.0, Some(16.0), 17.0);
         assert_eq!(velar.obstruction, Obstruction::Wall);
         assert!((velar.position_cm - 11.0).abs() < 1e-6);
-        // A labial constriction, in front of the incisors: a wall source at the lip exit.
-        let labial = p.site(16.5, Some(16.0), 17.0);
+        // A tongue-tip constriction ending at the teeth: a wall source at the lip exit.
+        assert_eq!(
+            p.site(16.3, Some(16.0), 17.0),
+            Site {
+                obstruction: Obstruction::Wall,
+                position_cm: 17.0
+            }
+        );
+        // A labial constriction, in front of the incisors: the lips' source at the lip exit.
+        let labial = p.site(16.8, Some(16.0), 17.0);
         assert_eq!(
             labial,
             Site {
-                obstruction: Obstruction::Wall,
+                obstruction: Obstruction::Lips,
                 position_cm: 17.0
             }
         );
@@ -673,6 +721,14 @@ mod tests {
         f.drive(&mut wall, Obstruction::Wall, 300.0, 0.1, 1e5);
         let db = 20.0 * libm::log10f(obstacle.amplitude_dyn_cm2() / wall.amplitude_dyn_cm2());
         assert!(db > 19.9, "obstacle re wall {db} dB");
+        // The lips' source, the labiodental jet striking the upper lip, is as efficient as an
+        // obstacle where neither reaches its cap, with a wall's flat spectrum.
+        let (mut lips, mut teeth) = (f.rest(), f.rest());
+        f.drive(&mut lips, Obstruction::Lips, 250.0, 0.5, 1e5);
+        f.drive(&mut teeth, Obstruction::Obstacle, 250.0, 0.5, 1e5);
+        assert!(lips.amplitude_dyn_cm2() > 0.0);
+        assert_eq!(lips.amplitude_dyn_cm2(), teeth.amplitude_dyn_cm2());
+        assert_eq!(f.corner_hz(Obstruction::Lips, 5000.0, 0.05), 5000.0);
         // A faster jet through a narrower constriction puts the obstacle's corner higher
         // ([s] above [ʃ]); the wall's stays where it is.
         let s = f.corner_hz(Obstruction::Obstacle, 5000.0, 0.05);
