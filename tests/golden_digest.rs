@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0x63de_269d_998d_3677),
-    ("ani", 8_012, 0x1e80_cf69_e42c_c662),
-    ("aʃa", 10_344, 0xcc33_dca8_5d1f_43c5),
+    ("aka", 10_219, 0x45cc_2f9a_3dcf_0240),
+    ("ani", 8_012, 0x5a32_55f3_0dfd_6e81),
+    ("aʃa", 10_344, 0xf470_8b6f_f2b5_3358),
 ];
 
 #[test]

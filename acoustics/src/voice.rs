@@ -9,8 +9,9 @@
 //! 2. the glottal area follows the phonation command ([`glottis`](crate::glottis)); the glottal
 //!    flow is driven by the pressure across it;
 //! 3. turbulence noise is injected downstream of the narrowest supraglottal constriction
-//!    (frication) and at the glottis (aspiration), with a strength set by the local flow
-//!    ([`noise`](crate::noise));
+//!    (frication: at the upper incisors when the jet strikes them, at the lip exit for a labial
+//!    constriction, on the wall a centimetre on otherwise) and at the glottis (aspiration), with
+//!    a strength set by the local flow ([`noise`](crate::noise));
 //! 4. the tube runs at an internal rate of `k` times the audio rate (`k = ⌈64 kHz / fs⌉`) to
 //!    satisfy its Courant limit with sections of about 0.4–0.55 cm;
 //! 5. the lips and nostrils radiate through piston loads, and the output is the far-field sound
@@ -23,7 +24,7 @@
 //! path, and the dynamic state, the tube's in its [`Network`] and the rest one `Copy` value that
 //! comes to rest in one assignment. A refresh is a sequence of named steps, each next to its
 //! physics: the ramps, the tract's junctions at the DC flow of the low-frequency model, a
-//! closing constriction's steps, the lip load, the velopharyngeal port ([`port`](crate::port)),
+//! closing or opening constriction's steps, the lip load, the velopharyngeal port ([`port`](crate::port)),
 //! the Courant hold, the folds' slow dynamics ([`glottis`](crate::glottis)) and the noise
 //! sources' amplitudes ([`noise`](crate::noise)).
 //!
@@ -44,11 +45,11 @@ mod ramps;
 use crate::constants::{Air, PA_PER_DYN_CM2, SondhiSchroeter};
 use crate::glottis::{FlowConstants, GlottisCoefficients, GlottisParams, GlottisState};
 use crate::nasal::NasalTract;
-use crate::noise::{JetAir, SourceParams, Turbulence, TurbulenceState};
+use crate::noise::{Frication, FricationParams, JetAir, Obstruction, Turbulence, TurbulenceState};
 use crate::port::{Port, PortPlace};
 use crate::radiation::{LoadCoefficients, LoadConstants, Outflow, far_field_gain};
 use crate::tube::{
-    self, ChainGeometry, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Narrowing, Network,
+    self, ChainGeometry, JunctionSteps, Layout, MAX_JUNCTIONS, MAX_NASAL, MAX_ORAL, Network,
     ORAL_START, StepConstants, TRACHEA_SECTIONS, TRACHEA_START,
 };
 use ramps::{PhonationRamps, TractRamps, loss};
@@ -86,14 +87,12 @@ pub struct VoiceParams {
     pub glottis: GlottisParams,
     /// How the glottal flow is obtained. Default [`SourceMode::Aerodynamic`].
     pub source: SourceMode,
-    /// The frication source at the narrowest supraglottal constriction.
-    pub frication: SourceParams,
-    /// Corner frequency of the turbulence noise spectrum, Hz. Default 5000 (see
-    /// [`Shaper`](crate::noise::Shaper)).
+    /// The frication source of the narrowest supraglottal constriction: where it sits, its
+    /// law and spectrum by what the jet strikes ([`FricationParams`]).
+    pub frication: FricationParams,
+    /// Corner frequency of the aspiration and wall sources' noise spectrum, Hz. Default 5000
+    /// (see [`Shaper`](crate::noise::Shaper)).
     pub noise_cutoff_hz: f32,
-    /// How far downstream of the constriction the frication source sits, cm. Default 1.0:
-    /// the jet meets an obstacle (teeth, lips) about a centimetre on (Shadle 1985).
-    pub frication_offset_cm: f32,
     /// The nasal tract (speaker data).
     pub nasal: NasalTract,
     /// The shortest oral tract the voice will be given, cm; sets the internal section count.
@@ -131,12 +130,8 @@ impl Default for VoiceParams {
             loss_reference_hz: 1000.0,
             glottis: GlottisParams::default(),
             source: SourceMode::Aerodynamic,
-            frication: SourceParams {
-                efficiency: 0.05,
-                critical_reynolds: 1800.0,
-            },
+            frication: FricationParams::default(),
             noise_cutoff_hz: 5000.0,
-            frication_offset_cm: 1.0,
             nasal: NasalTract::generic_male(),
             min_tract_length_cm: 14.0,
             max_oral_sections: 40,
@@ -210,8 +205,8 @@ const RUNAWAY_PA: f32 = 1e5;
 
 /// Rate at which geometry-dependent coefficients, glottal amplitude and noise-source
 /// strengths are refreshed, Hz (every 32 samples at 44.1 kHz, 0.73 ms: about 11 times per
-/// period at f0 = 120 Hz, five or six times per 4 ms control frame; a closing constriction's
-/// coefficients are interpolated between refreshes step by step).
+/// period at f0 = 120 Hz, five or six times per 4 ms control frame; a closing or opening
+/// constriction's coefficients are interpolated between refreshes step by step).
 const REFRESH_RATE_HZ: f64 = 1378.125;
 
 /// Rate at which the yielding walls are updated, Hz (every 4 samples at 44.1 kHz). The walls'
@@ -231,6 +226,8 @@ struct Places {
     constriction_entry: usize,
     constriction_junction: usize,
     frication_junction: usize,
+    /// What the jet strikes at the frication source.
+    obstruction: Obstruction,
     port: PortPlace,
 }
 
@@ -240,6 +237,7 @@ impl Places {
         constriction_entry: 1,
         constriction_junction: 1,
         frication_junction: 1,
+        obstruction: Obstruction::Wall,
         port: PortPlace::START,
     };
 }
@@ -272,7 +270,7 @@ struct Derived {
     rho: f32,
     mu8pi: f32,
     /// The frication source at the narrowest supraglottal constriction.
-    frication: Turbulence,
+    frication: Frication,
     /// The aspiration source at the glottis.
     aspiration: Turbulence,
 }
@@ -287,13 +285,24 @@ struct Coefficients {
     /// Junction resistances of the series path, g/(s·cm⁴), for [`Network::set_dc_flow`]: the
     /// trachea's fixed, the oral tract's set at each refresh (viscous plus kinetic at `U_dc`).
     junction_r: [f32; MAX_JUNCTIONS],
-    /// A closing constriction's junction ([`Voice::refresh_closing`]).
-    closing: Narrowing,
+    /// A closing or opening constriction's junction ([`Voice::refresh_constriction`]).
+    constriction: JunctionSteps,
     glottis: GlottisCoefficients,
-    /// The lips' radiation load.
-    lip_load: LoadCoefficients,
-    /// `1/(1 + β R_eq)` of the lip junction into its load.
-    lip_gain: f32,
+    /// Change of the lips' radiation load per audio sample ([`Voice::refresh_lips`]); the
+    /// load itself moves in the state.
+    lip_step: LipStep,
+}
+
+/// How the lips' load moves per audio sample between two refreshes: from this refresh's lip
+/// area to the next's, so that lips closing into their load do not change it stepwise at each
+/// refresh (its history pressure and gain, stepping where the opening is a few mm², put a
+/// click into the radiated flow). The gain `1/(1 + β R_eq)` is taken each sample from the
+/// load's `R_eq` and the lip junction's `β` (which a closing or opening lip junction moves step by step).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct LipStep {
+    a1: f32,
+    a2: f32,
+    r_eq: f32,
 }
 
 /// Every dynamic state of the voice but the tube's, which its [`Network`] keeps (with whether
@@ -305,6 +314,10 @@ struct State {
     aspiration: TurbulenceState,
     frication: TurbulenceState,
     lips: Outflow,
+    /// The lips' radiation load, moving by [`Coefficients::lip_step`] each audio sample.
+    lip_load: LoadCoefficients,
+    /// `1/(1 + β R_eq)` of the lip junction into that load, taken each audio sample.
+    lip_gain: f32,
     nostrils: Outflow,
     /// The radiated flow (lips plus nostrils) of the last sample, cm³/s.
     prev_out_flow: f32,
@@ -326,6 +339,12 @@ impl State {
             aspiration: d.aspiration.rest(),
             frication: d.frication.rest(),
             lips: Outflow::default(),
+            lip_load: LoadCoefficients {
+                a1: 0.0,
+                a2: 0.0,
+                r_eq: 0.0,
+            },
+            lip_gain: 0.0,
             nostrils: Outflow::default(),
             prev_out_flow: 0.0,
             dither: DITHER_DYN_CM2,
@@ -428,23 +447,12 @@ impl VoiceParams {
         self.glottis
             .validate()
             .map_err(|_| VoiceError::Parameter("glottis"))?;
-        check(
-            self.frication.efficiency.is_finite() && self.frication.efficiency >= 0.0,
-            "frication.efficiency",
-        )?;
-        check(
-            pos(self.frication.critical_reynolds as f64),
-            "frication.critical_reynolds",
-        )?;
+        self.frication.validate().map_err(VoiceError::Parameter)?;
         check(
             self.noise_cutoff_hz.is_finite()
                 && self.noise_cutoff_hz >= 100.0
                 && self.noise_cutoff_hz < 0.5 * self.sample_rate_hz as f32,
             "noise_cutoff_hz",
-        )?;
-        check(
-            self.frication_offset_cm.is_finite() && (0.0..=5.0).contains(&self.frication_offset_cm),
-            "frication_offset_cm",
         )?;
         check(
             pos(self.min_tract_length_cm as f64) && self.min_tract_length_cm <= 30.0,
@@ -544,7 +552,7 @@ impl VoiceParams {
             far_field: far_field_gain(&self.air, self.listening_distance_cm as f64) as f32,
             rho: rho as f32,
             mu8pi: (8.0 * core::f64::consts::PI * self.air.viscosity_dyn_s_cm2) as f32,
-            frication: Turbulence::new(self.frication, jet, self.noise_cutoff_hz, fs32, self.seed),
+            frication: Frication::new(self.frication, jet, self.noise_cutoff_hz, fs32, self.seed),
             aspiration: Turbulence::new(
                 self.glottis.aspiration,
                 jet,
@@ -571,14 +579,9 @@ impl Voice {
             coef: Coefficients {
                 places: Places::START,
                 junction_r: [0.0; MAX_JUNCTIONS],
-                closing: Narrowing::default(),
+                constriction: JunctionSteps::default(),
                 glottis: GlottisCoefficients::default(),
-                lip_load: LoadCoefficients {
-                    a1: 0.0,
-                    a2: 0.0,
-                    r_eq: 0.0,
-                },
-                lip_gain: 0.0,
+                lip_step: LipStep::default(),
             },
             state: State::rest(&d),
             fresh: true,
@@ -770,7 +773,7 @@ impl Voice {
                 &mut self.tract.geo,
             );
         }
-        let constriction_area = self.place_constriction(dx);
+        let constriction_area = self.place_constriction(dx, tract);
         self.place_port(dx);
         let lip_area = tract.areas_cm2()[tract.len() - 1];
         self.tract.aim(
@@ -793,12 +796,12 @@ impl Voice {
         self.state.refresh_countdown = 0;
     }
 
-    /// Finds the target's narrowest supraglottal junction and the frication source's place
-    /// downstream of it, for grid sections of `dx` cm; returns the constriction's area, cm².
-    fn place_constriction(&mut self, dx: f32) -> f32 {
+    /// Finds the target's narrowest supraglottal junction and the frication source's site
+    /// downstream of it ([`FricationParams::site`]), for grid sections of `dx` cm; returns the
+    /// constriction's area, cm².
+    fn place_constriction(&mut self, dx: f32, tract: &AreaFunction) -> f32 {
         // The narrowest supraglottal junction; where several are (nearly) as narrow, the most
-        // downstream one, the exit of the constriction, where the jet forms. The frication
-        // source sits downstream of it.
+        // downstream one, the exit of the constriction, where the jet forms.
         let n = self.d.layout.oral;
         let kin = &self.tract.geo.kinetic;
         let kmax = kin[1..=n].iter().fold(0.0f32, |m, &k| m.max(k));
@@ -814,9 +817,18 @@ impl Voice {
         }
         self.pending.constriction_entry = entry.max(1);
         let a_c = libm::sqrtf(0.5 * self.d.rho / self.tract.geo.kinetic[jc]);
-        let offset = libm::roundf(self.params.frication_offset_cm / dx) as usize;
         self.pending.constriction_junction = jc;
-        self.pending.frication_junction = (jc + offset).min(n);
+        // The grid spans the tract at `dx` per section: a place along the tract, scaled to it.
+        let grid_cm = n as f32 * dx;
+        let scale = grid_cm / tract.total_length_cm();
+        let site = self.params.frication.site(
+            jc as f32 * dx,
+            tract.incisors_cm().map(|x| x * scale),
+            grid_cm,
+        );
+        self.pending.frication_junction =
+            (libm::roundf(site.position_cm / dx) as usize).clamp(jc.min(n), n);
+        self.pending.obstruction = site.obstruction;
         a_c
     }
 
@@ -852,8 +864,21 @@ impl Voice {
         // The oral nodes within the leapfrog's stability bound, the glottis and the port counted
         // where they attach.
         let glottis_gain = self.d.sc.dt_tube / self.coef.glottis.adjoining_inertance;
+        // An opening constriction is held at the β it reaches by the next refresh.
+        let steps = self.coef.constriction;
+        let (alpha, beta) = self.net.junction(steps.junction);
+        let opening = steps.d_beta > 0.0;
+        if opening {
+            let reach = steps.d_beta * (self.d.refresh_every * self.d.oversample) as f32;
+            self.net
+                .set_junction_coefficients(steps.junction, alpha, beta + reach);
+        }
         self.net
             .hold_oral_to_courant(glottis_gain, self.coef.places.port);
+        if opening {
+            self.net
+                .set_junction_coefficients(steps.junction, alpha, beta);
+        }
         self.refresh_glottis();
         self.refresh_noise();
     }
@@ -882,7 +907,7 @@ impl Voice {
         // The uniform viscous/thermal loss grows as sqrt(f) and vanishes for steady flow:
         // the DC flow is spared it (in shifted variables; see the tube's module doc).
         self.net.set_dc_flow(udc, &self.coef.junction_r);
-        self.refresh_closing(udc);
+        self.refresh_constriction(udc);
     }
 
     /// The DC flow that sets the kinetic losses; returns the one the tract's resistances take
@@ -924,17 +949,18 @@ impl Voice {
         }
     }
 
-    /// A closing constriction's coefficients go from this refresh's to the next refresh's step
-    /// by step, not at once: the flow through it, inertial until the last moment, would
-    /// otherwise stop within one internal step at the refresh that closes it, and the radiated
-    /// pressure (the flow's derivative) would click. Only while the junction narrows (β
-    /// falls), so the compliances held to the stability bound for this refresh's β stay within
-    /// it.
-    fn refresh_closing(&mut self, udc: f32) {
+    /// A closing or opening constriction's coefficients go from this refresh's to the next
+    /// refresh's step by step, not at once: the flow through a closing one, inertial until the
+    /// last moment, would otherwise stop within one internal step at the refresh that closes
+    /// it, and at a release the flow would start in steps, one at each refresh, whose rate
+    /// (the refresh rate) the radiated pressure (the flow's derivative) would carry as a
+    /// spectral line. The nodes next to an opening junction are held to the stability bound
+    /// for the larger β it reaches by the next refresh ([`Voice::refresh`]).
+    fn refresh_constriction(&mut self, udc: f32) {
         let n = self.d.layout.oral;
         let sc = self.d.sc;
-        self.coef.closing.d_alpha = 0.0;
-        self.coef.closing.d_beta = 0.0;
+        self.coef.constriction.d_alpha = 0.0;
+        self.coef.constriction.d_beta = 0.0;
         let jc = self.coef.places.constriction_junction;
         let t = &self.tract;
         if t.refreshes_left > 0 && (1..=n).contains(&jc) {
@@ -946,9 +972,9 @@ impl Voice {
             );
             let j = ORAL_START + jc;
             let (alpha, beta) = self.net.junction(j);
-            if nb < beta {
+            if nb != beta {
                 let per_step = 1.0 / (self.d.refresh_every * self.d.oversample) as f32;
-                self.coef.closing = Narrowing {
+                self.coef.constriction = JunctionSteps {
                     junction: j,
                     d_alpha: (na - alpha) * per_step,
                     d_beta: (nb - beta) * per_step,
@@ -958,14 +984,19 @@ impl Voice {
         }
     }
 
-    /// The lips' radiation load at the current lip area.
+    /// The lips' radiation load at the current lip area, and its steps toward the load at the
+    /// next refresh's ([`LipStep`]).
     fn refresh_lips(&mut self) {
-        let lip = self
-            .d
-            .load
-            .coefficients(self.tract.lip_area.cur, self.d.sc.dt);
-        self.coef.lip_load = lip;
-        self.coef.lip_gain = self.net.load_gain(self.d.layout.lips(), lip.r_eq);
+        let dt = self.d.sc.dt;
+        let now = self.d.load.coefficients(self.tract.lip_area.cur, dt);
+        let next = self.d.load.coefficients(self.tract.lip_area.next(), dt);
+        let per_step = 1.0 / self.d.refresh_every as f32;
+        self.state.lip_load = now;
+        self.coef.lip_step = LipStep {
+            a1: (next.a1 - now.a1) * per_step,
+            a2: (next.a2 - now.a2) * per_step,
+            r_eq: (next.r_eq - now.r_eq) * per_step,
+        };
     }
 
     /// The velopharyngeal port's junction at the current coupling area ([`Port::refresh`]).
@@ -1012,6 +1043,7 @@ impl Voice {
         let jc = o + self.coef.places.constriction_junction;
         self.d.frication.drive(
             &mut s.frication,
+            self.coef.places.obstruction,
             self.net.flow(jc),
             self.tract.constriction_area.cur,
             jet_max,
@@ -1032,10 +1064,10 @@ impl Voice {
 
         let ug_old = net.glottal_flow();
         let un_old = net.nostril_flow();
-        // A closing constriction's coefficients move step by step; what that puts off in the
-        // shifted update is put back after the sweep.
-        let closing = if coef.closing.d_beta != 0.0 {
-            Some(net.narrow(&coef.closing, &d.sc))
+        // A closing or opening constriction's coefficients move step by step; what that puts
+        // off in the shifted update is put back after the sweep.
+        let moved = if coef.constriction.d_beta != 0.0 {
+            Some(net.step_junction(&coef.constriction, &d.sc))
         } else {
             None
         };
@@ -1044,8 +1076,8 @@ impl Voice {
         unsafe {
             net.step_flows_in::<AVX2>(active)
         };
-        if let Some(error) = closing {
-            net.correct_flow(coef.closing.junction, error);
+        if let Some(error) = moved {
+            net.correct_flow(coef.constriction.junction, error);
         }
         // Glottis (or an imposed flow).
         let ug = match (self.flow_source, self.params.source) {
@@ -1062,10 +1094,10 @@ impl Voice {
         if p_frication != 0.0 {
             net.inject_series_pressure(ORAL_START + coef.places.frication_junction, p_frication);
         }
-        // Lips into the radiation load.
-        let hist = s.lips.history(&coef.lip_load) + s.dither;
-        let ul = net.lip_flow_into_load(hist, coef.lip_gain);
-        s.lips.pass(&coef.lip_load, ul);
+        // Lips into the radiation load (this sample's, [`Voice::sample`]).
+        let hist = s.lips.history(&s.lip_load) + s.dither;
+        let ul = net.lip_flow_into_load(hist, s.lip_gain);
+        s.lips.pass(&s.lip_load, ul);
         let nasal = net.nasal_awake();
         let port = coef.places.port;
         if nasal {
@@ -1169,6 +1201,14 @@ impl Voice {
         // The lungs, a pressure source (with a tiny dither against subnormal numbers).
         self.state.dither = -self.state.dither;
         self.net.set_lung_pressure(ph.lung.cur + self.state.dither);
+
+        // The lips' load moves on one sample, its gain at the lip junction's `β` now.
+        let s = &mut self.state;
+        let step = self.coef.lip_step;
+        s.lip_load.a1 += step.a1;
+        s.lip_load.a2 += step.a2;
+        s.lip_load.r_eq += step.r_eq;
+        s.lip_gain = self.net.load_gain(self.d.layout.lips(), s.lip_load.r_eq);
 
         // Turbulence noise, held over the internal steps of this sample.
         self.state.aspiration.sample();
