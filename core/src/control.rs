@@ -918,7 +918,7 @@ mod tests {
     const LIPS: [forward::Local; 1] = [forward::Local {
         name: "lips",
         centre: [0.0; INPUTS],
-        tract: [0.0; OUTPUTS],
+        value: [0.0; OUTPUTS],
         jacobian: {
             let mut j = [[0.0; INPUTS]; OUTPUTS];
             j[0][MUSCLES + 2] = 1.0;

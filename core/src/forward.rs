@@ -87,36 +87,37 @@ impl Input {
     }
 }
 
-/// One centre and its local linear model.
+/// One centre and its local linear model of `N` outputs (the six tract variables by default;
+/// the acoustic goal's model, [`crate::acoustic_goal`], has three formants).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Local {
+pub struct Local<const N: usize = OUTPUTS> {
     /// The posture the centre was taken from (for reports).
     pub name: &'static str,
     /// The centre `c_i`, in [`Input`] order and units (mm, deg).
     pub centre: [f32; INPUTS],
-    /// The tract variables at the centre `y_i`.
-    pub tract: [f32; OUTPUTS],
+    /// The outputs at the centre `y_i`.
+    pub value: [f32; N],
     /// `∂y/∂x` at the centre, per output row.
-    pub jacobian: [[f32; INPUTS]; OUTPUTS],
+    pub jacobian: [[f32; INPUTS]; N],
 }
 
 /// The forward model: the local models and how they are blended.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model<'a> {
+pub struct Model<'a, const N: usize = OUTPUTS> {
     /// Per-input scale `s_k` (mm, deg): the half-range the learning perturbed each input by.
     pub scale: [f32; INPUTS],
     /// The weights' width σ, in scales.
     pub width: f32,
     /// The local models.
-    pub locals: &'a [Local],
+    pub locals: &'a [Local<N>],
 }
 
-impl Model<'_> {
-    /// The predicted tract variables at commands `x` and their Jacobian `∂y/∂x`. A model without
-    /// local models predicts zeros.
-    pub fn eval(&self, x: &[f32; INPUTS]) -> ([f32; OUTPUTS], [[f32; INPUTS]; OUTPUTS]) {
-        let mut y = [0.0f32; OUTPUTS];
-        let mut jac = [[0.0f32; INPUTS]; OUTPUTS];
+impl<const N: usize> Model<'_, N> {
+    /// The predicted outputs at commands `x` and their Jacobian `∂y/∂x`. A model without local
+    /// models predicts zeros.
+    pub fn eval(&self, x: &[f32; INPUTS]) -> ([f32; N], [[f32; INPUTS]; N]) {
+        let mut y = [0.0f32; N];
+        let mut jac = [[0.0f32; INPUTS]; N];
         if self.locals.is_empty() {
             return (y, jac);
         }
@@ -142,8 +143,8 @@ impl Model<'_> {
             }
             let w = libm::expf(-e);
             total += w;
-            for r in 0..OUTPUTS {
-                let mut v = l.tract[r];
+            for r in 0..N {
+                let mut v = l.value[r];
                 for k in 0..INPUTS {
                     v += l.jacobian[r][k] * (x[k] - l.centre[k]);
                     jac[r][k] += w * l.jacobian[r][k];
@@ -152,7 +153,7 @@ impl Model<'_> {
             }
         }
         let inv_total = 1.0 / total;
-        for r in 0..OUTPUTS {
+        for r in 0..N {
             y[r] *= inv_total;
             for k in 0..INPUTS {
                 jac[r][k] *= inv_total;
@@ -170,17 +171,17 @@ mod tests {
         Local {
             name: "a",
             centre: [0.0; INPUTS],
-            tract: [1.0; OUTPUTS],
+            value: [1.0; OUTPUTS],
             jacobian: [[0.5; INPUTS]; OUTPUTS],
         },
         Local {
             name: "b",
             centre: [10.0; INPUTS],
-            tract: [2.0; OUTPUTS],
+            value: [2.0; OUTPUTS],
             jacobian: [[0.0; INPUTS]; OUTPUTS],
         },
     ];
-    const M: Model<'static> = Model {
+    const M: Model<'static, OUTPUTS> = Model {
         scale: [1.0; INPUTS],
         width: 1.0,
         locals: &LOCALS,

@@ -27,6 +27,7 @@
 // them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod acoustic_goal;
 pub mod approx;
 pub mod area;
 pub mod articulators;

@@ -1,4 +1,5 @@
-//! Learning the level-2 forward model ([`tractus_core::forward`]) from runs of the plant.
+//! Learning the level-2 forward model ([`tractus_core::forward`]) and the level-3 one
+//! ([`tractus_core::acoustic_goal`]) from runs of the plant.
 //!
 //! The centres are the library's articulatory postures: each vowel over the rest command, each
 //! consonant over the neutral vowel \[ə\] (the channels a consonant does not set are \[ə\]'s), and
@@ -10,6 +11,13 @@
 //! run ([`tractus_core::tract::measure`]) are fitted by ridge-regularised least squares
 //! (`λ_ridge` = [`RIDGE`], in scaled inputs) to an intercept and a gradient per output: the
 //! local model `y_i + J_i (x − c)`.
+//!
+//! The same runs give level 3's model: F1–F3 of each run's area function by the
+//! frequency-domain reference ([`crate::fit::formants`] on [`crate::fit::coarse_search`]'s 8 Hz
+//! grid with parabolic peaks), fitted the same way (ridge [`FORMANT_RIDGE`], Hz²) around the
+//! rest command and the vowels only (a consonant's tract is closed or nearly so). A run whose
+//! tract is closed somewhere, or that shows fewer than three formants below 4 kHz, is left out
+//! of that fit.
 //!
 //! [`HELD_OUT`] further runs per centre, from another seed, test the blended model: the report
 //! gives, per tract variable, the RMS error of the model's prediction and the RMS deviation of
@@ -23,6 +31,7 @@ use crate::error::{Error, Result};
 use crate::fit::{Rig, command};
 use std::fmt::Write as _;
 use tractus_core::MotorCommand;
+use tractus_core::acoustic_goal::{self, FORMANTS};
 use tractus_core::forward::{self, INPUTS, Input, Local, Model, OUTPUTS};
 use tractus_core::postures::{LIBRARY, PostureKind};
 use tractus_core::tract::{self, TractVariable};
@@ -38,6 +47,8 @@ pub const SCALE: [f32; INPUTS] = [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 1.0, 2
 pub const WIDTH: f32 = 2.0;
 /// Ridge regularisation of the gradients (scaled inputs, squared tract-variable units).
 pub const RIDGE: f64 = 1.0;
+/// Ridge regularisation of the formants' gradients (scaled inputs, Hz²).
+pub const FORMANT_RIDGE: f64 = 1.0;
 /// Seed of the perturbations of the fitted runs.
 pub const SEED: u64 = 0x7472_6163_7475_7301;
 /// Seed of the held-out runs.
@@ -117,8 +128,12 @@ pub fn centres(rig: &Rig) -> Result<Vec<Centre>> {
     Ok(out)
 }
 
-/// The tract variables the model predicts, after a run from rest to the held command `x`.
-fn run(rig: &Rig, base: &MotorCommand, x: &[f32; INPUTS]) -> Result<[f32; OUTPUTS]> {
+/// What one run gives: the tract variables, and F1–F3 (Hz) when the tract is open.
+type Observed = ([f32; OUTPUTS], Option<[f32; FORMANTS]>);
+
+/// The tract variables the model predicts and, when `formants` and the tract is open, F1–F3,
+/// after a run from rest to the held command `x`.
+fn run(rig: &Rig, base: &MotorCommand, x: &[f32; INPUTS], formants: bool) -> Result<Observed> {
     let plant = rig.settle(&to_command(base, x));
     if plant.fault().is_some() || plant.silenced() {
         return Err(Error::Internal(format!(
@@ -126,7 +141,11 @@ fn run(rig: &Rig, base: &MotorCommand, x: &[f32; INPUTS]) -> Result<[f32; OUTPUT
         )));
     }
     let tv = tract::measure(&plant, 0.0);
-    Ok(core::array::from_fn(|r| tv[r]))
+    let f = formants
+        .then(|| crate::fit::formants(plant.area_function(), &crate::fit::coarse_search()))
+        .flatten()
+        .map(|f| f.map(|v| v as f32));
+    Ok((core::array::from_fn(|r| tv[r]), f))
 }
 
 /// Solves `a z = b` (n × n, row-major) by Gaussian elimination with partial pivoting.
@@ -161,12 +180,13 @@ fn solve(mut a: Vec<f64>, mut b: Vec<f64>, n: usize) -> Vec<f64> {
     z
 }
 
-/// The local model fitted to runs `(x, y)` around centre `c`.
-fn fit_local(
+/// The local model fitted to runs `(x, y)` around centre `c`, ridge `ridge`.
+fn fit_local<const N: usize>(
     name: &'static str,
     c: &[f32; INPUTS],
-    runs: &[([f32; INPUTS], [f32; OUTPUTS])],
-) -> Local {
+    runs: &[([f32; INPUTS], [f32; N])],
+    ridge: f64,
+) -> Local<N> {
     let n = INPUTS + 1;
     let row = |x: &[f32; INPUTS]| -> Vec<f64> {
         let mut r = vec![1.0];
@@ -183,11 +203,11 @@ fn fit_local(
         }
     }
     for i in 1..n {
-        ata[i * n + i] += RIDGE;
+        ata[i * n + i] += ridge;
     }
-    let mut tract = [0.0f32; OUTPUTS];
-    let mut jacobian = [[0.0f32; INPUTS]; OUTPUTS];
-    for o in 0..OUTPUTS {
+    let mut value = [0.0f32; N];
+    let mut jacobian = [[0.0f32; INPUTS]; N];
+    for o in 0..N {
         let mut atb = vec![0.0f64; n];
         for (x, y) in runs {
             let r = row(x);
@@ -196,7 +216,7 @@ fn fit_local(
             }
         }
         let z = solve(ata.clone(), atb, n);
-        tract[o] = z[0] as f32;
+        value[o] = z[0] as f32;
         for k in 0..INPUTS {
             jacobian[o][k] = (z[k + 1] / f64::from(SCALE[k])) as f32;
         }
@@ -204,20 +224,47 @@ fn fit_local(
     Local {
         name,
         centre: *c,
-        tract,
+        value,
         jacobian,
     }
 }
 
-/// How well the model predicts the held-out runs, per output.
-#[derive(Clone, Debug, Default)]
-pub struct Accuracy {
+/// How well a model of `N` outputs predicts the held-out runs, per output.
+#[derive(Clone, Debug)]
+pub struct Accuracy<const N: usize = OUTPUTS> {
     /// RMS error of the model's prediction.
-    pub model_rms: [f64; OUTPUTS],
+    pub model_rms: [f64; N],
     /// RMS deviation of the runs from their centre's value.
-    pub constant_rms: [f64; OUTPUTS],
+    pub constant_rms: [f64; N],
     /// Held-out runs.
     pub runs: usize,
+}
+
+impl<const N: usize> Default for Accuracy<N> {
+    fn default() -> Self {
+        Accuracy {
+            model_rms: [0.0; N],
+            constant_rms: [0.0; N],
+            runs: 0,
+        }
+    }
+}
+
+impl<const N: usize> Accuracy<N> {
+    fn add(&mut self, predicted: &[f32; N], centre: &[f32; N], observed: &[f32; N]) {
+        for o in 0..N {
+            self.model_rms[o] += f64::from(predicted[o] - observed[o]).powi(2);
+            self.constant_rms[o] += f64::from(centre[o] - observed[o]).powi(2);
+        }
+        self.runs += 1;
+    }
+
+    fn finish(&mut self) {
+        for o in 0..N {
+            self.model_rms[o] = (self.model_rms[o] / self.runs.max(1) as f64).sqrt();
+            self.constant_rms[o] = (self.constant_rms[o] / self.runs.max(1) as f64).sqrt();
+        }
+    }
 }
 
 /// What learning found.
@@ -227,6 +274,19 @@ pub struct Learned {
     pub locals: Vec<Local>,
     /// The held-out accuracy.
     pub accuracy: Accuracy,
+    /// Level 3's local models (rest and the vowels), in centre order.
+    pub formant_locals: Vec<Local<FORMANTS>>,
+    /// Their held-out accuracy (runs with an open tract).
+    pub formant_accuracy: Accuracy<FORMANTS>,
+}
+
+/// Whether a centre gets a local model of the formants: the rest command and the vowels.
+fn has_formants(name: &str) -> bool {
+    name == "rest"
+        || LIBRARY
+            .articulatory
+            .iter()
+            .any(|p| p.name == name && p.kind == PostureKind::Vowel)
 }
 
 /// Learns the forward model. `progress` is told each centre's name as it is done.
@@ -235,52 +295,76 @@ pub fn learn(progress: &mut dyn FnMut(&str)) -> Result<Learned> {
     let centres = centres(&rig)?;
     let mut rng = SplitMix(SEED);
     let mut locals = Vec::with_capacity(centres.len());
+    let mut formant_locals = Vec::new();
     for c in &centres {
         let x0 = from_command(&c.command);
+        let with_f = has_formants(c.name);
         let mut runs = Vec::with_capacity(SAMPLES);
+        let mut f_runs = Vec::new();
         for j in 0..SAMPLES {
             let x: [f32; INPUTS] = core::array::from_fn(|k| {
                 let u = rng.symmetric();
                 if j == 0 { x0[k] } else { x0[k] + u * SCALE[k] }
             });
-            runs.push((x, run(&rig, &c.command, &x)?));
+            let (y, f) = run(&rig, &c.command, &x, with_f)?;
+            runs.push((x, y));
+            if let Some(f) = f {
+                f_runs.push((x, f));
+            }
         }
-        locals.push(fit_local(c.name, &x0, &runs));
+        locals.push(fit_local(c.name, &x0, &runs, RIDGE));
+        if with_f {
+            // The centre's own run must be open, and enough others to fit 13 coefficients.
+            if f_runs.first().is_none_or(|(x, _)| *x != x0) || f_runs.len() < 2 * (INPUTS + 1) {
+                return Err(Error::Internal(format!(
+                    "centre `{}`: only {} of {SAMPLES} runs have an open tract",
+                    c.name,
+                    f_runs.len()
+                )));
+            }
+            formant_locals.push(fit_local(c.name, &x0, &f_runs, FORMANT_RIDGE));
+        }
         progress(c.name);
     }
-    // The held-out runs, through the blended model.
+    // The held-out runs, through the blended models.
     let model = Model {
         scale: SCALE,
         width: WIDTH,
         locals: &locals,
     };
+    let f_model = Model {
+        scale: SCALE,
+        width: WIDTH,
+        locals: &formant_locals,
+    };
     let mut rng = SplitMix(HELD_OUT_SEED);
     let mut acc = Accuracy::default();
+    let mut f_acc = Accuracy::default();
     for (c, l) in centres.iter().zip(&locals) {
         let x0 = l.centre;
+        let fl = formant_locals.iter().find(|f| f.name == c.name);
         for _ in 0..HELD_OUT {
             let x: [f32; INPUTS] = core::array::from_fn(|k| x0[k] + rng.symmetric() * SCALE[k]);
-            let y = run(&rig, &c.command, &x)?;
-            let (p, _) = model.eval(&x);
-            for o in 0..OUTPUTS {
-                acc.model_rms[o] += f64::from(p[o] - y[o]).powi(2);
-                acc.constant_rms[o] += f64::from(l.tract[o] - y[o]).powi(2);
+            let (y, f) = run(&rig, &c.command, &x, fl.is_some())?;
+            acc.add(&model.eval(&x).0, &l.value, &y);
+            if let (Some(fl), Some(f)) = (fl, f) {
+                f_acc.add(&f_model.eval(&x).0, &fl.value, &f);
             }
-            acc.runs += 1;
         }
     }
-    for o in 0..OUTPUTS {
-        acc.model_rms[o] = (acc.model_rms[o] / acc.runs.max(1) as f64).sqrt();
-        acc.constant_rms[o] = (acc.constant_rms[o] / acc.runs.max(1) as f64).sqrt();
-    }
+    acc.finish();
+    f_acc.finish();
     Ok(Learned {
         locals,
         accuracy: acc,
+        formant_locals,
+        formant_accuracy: f_acc,
     })
 }
 
-/// The report of the held-out accuracy, one line per tract variable.
-pub fn report(acc: &Accuracy) -> String {
+/// The report of the held-out accuracy, one line per tract variable, then one per formant.
+pub fn report(learned: &Learned) -> String {
+    let acc = &learned.accuracy;
     let mut s = format!(
         "held-out runs: {} ({HELD_OUT} per centre)\n{:<8} {:>12} {:>16}\n",
         acc.runs, "variable", "model RMS", "unmodelled RMS"
@@ -292,6 +376,21 @@ pub fn report(acc: &Accuracy) -> String {
             TractVariable::ALL[o].name(),
             acc.model_rms[o],
             acc.constant_rms[o]
+        );
+    }
+    let f = &learned.formant_accuracy;
+    let _ = writeln!(
+        s,
+        "held-out runs with an open tract around rest and the vowels: {}\n{:<8} {:>12} {:>16}",
+        f.runs, "formant", "model RMS", "unmodelled RMS"
+    );
+    for o in 0..FORMANTS {
+        let _ = writeln!(
+            s,
+            "{:<8} {:>12.1} {:>16.1}",
+            format!("F{}_hz", o + 1),
+            f.model_rms[o],
+            f.constant_rms[o]
         );
     }
     s
@@ -306,28 +405,59 @@ fn input_name(k: usize) -> String {
 
 /// The table's Rust source (`core/src/forward/table.rs`).
 pub fn table_source(command_line: &str, locals: &[Local]) -> String {
+    source(
+        "level 2",
+        command_line,
+        RIDGE,
+        "Model<'static>",
+        "Local",
+        locals,
+    )
+}
+
+/// Level 3's table's Rust source (`core/src/acoustic_goal/table.rs`); outputs F1, F2, F3 (Hz).
+pub fn formant_table_source(command_line: &str, locals: &[Local<FORMANTS>]) -> String {
+    source(
+        "level 3 (F1, F2, F3 in Hz)",
+        command_line,
+        FORMANT_RIDGE,
+        "Model<'static, 3>",
+        "Local<3>",
+        locals,
+    )
+}
+
+fn source<const N: usize>(
+    level: &str,
+    command_line: &str,
+    ridge: f64,
+    model_type: &str,
+    local_type: &str,
+    locals: &[Local<N>],
+) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "//! The learned forward model of level 2, generated by `tractus learn`; do not edit by\n\
+        "//! The learned forward model of {level}, generated by `tractus learn`; do not edit by\n\
          //! hand, re-run it.\n//!\n//! Command: `{command_line}`\n//!\n\
          //! {} centres, {SAMPLES} runs each (the centre and perturbations of half-range\n\
-         //! `scale`), ridge {RIDGE:e}. Inputs, in order:\n//! {}.\n",
+         //! `scale`), ridge {ridge:e}. Inputs, in order:\n//! {}.\n",
         locals.len(),
         (0..INPUTS).map(input_name).collect::<Vec<_>>().join(", ")
     );
     s.push_str("use super::{Local, Model};\n\n");
-    s.push_str(
-        "/// The model `tractus learn` wrote.\npub const LEARNED: Model<'static> = Model {\n",
+    let _ = writeln!(
+        s,
+        "/// The model `tractus learn` wrote.\npub const LEARNED: {model_type} = Model {{"
     );
     let _ = writeln!(s, "    scale: {:?},", SCALE);
     let _ = writeln!(s, "    width: {:?},", WIDTH);
     s.push_str("    locals: &LOCALS,\n};\n\n");
-    let _ = writeln!(s, "const LOCALS: [Local; {}] = [", locals.len());
+    let _ = writeln!(s, "const LOCALS: [{local_type}; {}] = [", locals.len());
     for l in locals {
         let _ = writeln!(s, "    Local {{\n        name: {:?},", l.name);
         let _ = writeln!(s, "        centre: {:?},", l.centre);
-        let _ = writeln!(s, "        tract: {:?},", l.tract);
+        let _ = writeln!(s, "        value: {:?},", l.value);
         s.push_str("        jacobian: [\n");
         for row in &l.jacobian {
             let _ = writeln!(s, "            {row:?},");
@@ -338,15 +468,27 @@ pub fn table_source(command_line: &str, locals: &[Local]) -> String {
     s
 }
 
-/// Whether `locals` are the compiled-in table, bit for bit; else the first difference.
-pub fn compare(locals: &[Local]) -> std::result::Result<(), String> {
-    let have = forward::LEARNED;
+/// Whether `learned` gives the compiled-in tables, bit for bit; else the first difference.
+pub fn compare(learned: &Learned) -> std::result::Result<(), String> {
+    same(&forward::LEARNED, &learned.locals, "level 2")?;
+    same(
+        &acoustic_goal::LEARNED,
+        &learned.formant_locals,
+        "level 3 (formants)",
+    )
+}
+
+fn same<const N: usize>(
+    have: &Model<'_, N>,
+    locals: &[Local<N>],
+    which: &str,
+) -> std::result::Result<(), String> {
     if have.scale != SCALE || have.width.to_bits() != WIDTH.to_bits() {
-        return Err("the scales or the width differ".into());
+        return Err(format!("{which}: the scales or the width differ"));
     }
     if have.locals.len() != locals.len() {
         return Err(format!(
-            "{} centres checked in, {} learned",
+            "{which}: {} centres checked in, {} learned",
             have.locals.len(),
             locals.len()
         ));
@@ -355,13 +497,13 @@ pub fn compare(locals: &[Local]) -> std::result::Result<(), String> {
     for (a, b) in have.locals.iter().zip(locals) {
         let same = a.name == b.name
             && bits(&a.centre) == bits(&b.centre)
-            && bits(&a.tract) == bits(&b.tract)
+            && bits(&a.value) == bits(&b.value)
             && a.jacobian
                 .iter()
                 .zip(&b.jacobian)
                 .all(|(x, y)| bits(x) == bits(y));
         if !same {
-            return Err(format!("centre `{}` differs", b.name));
+            return Err(format!("{which}: centre `{}` differs", b.name));
         }
     }
     Ok(())
