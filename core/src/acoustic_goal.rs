@@ -36,3 +36,61 @@ pub const FORMANTS: usize = 3;
 
 /// The formant forward model's type.
 pub type FormantModel = Model<'static, FORMANTS>;
+
+/// The inverse model's width in formant space: a centre whose formants differ from the goal's
+/// by this fraction of the goal (weighted root mean square over the set formants) weighs
+/// `exp(−½)` of one that matches.
+pub const INVERSE_WIDTH: f32 = 0.05;
+
+/// The commands the inverse model proposes for an acoustic goal: the centres of `model` blended
+/// by normalized Gaussian weights of how far their formants are from the goal's,
+///
+/// ```text
+/// g_i = exp(−½ Σ_n w_n ((F_n − y_in) / (INVERSE_WIDTH · F_n))² / Σ_n w_n),   x* = Σ_i g_i c_i / Σ_i g_i,
+/// ```
+///
+/// over the set formants `F_n` (Hz) with weights `w_n` (the target's). It is the controller's
+/// starting guess, which the forward model's gradient then corrects: Jordan & Rumelhart (1992)
+/// pair a forward model with an inverse one, and here the inverse model is the table's own
+/// runs, read backward (a nearest-neighbour inverse in the spirit of Schaal & Atkeson's
+/// memory-based learning). `None` when the model has no centres or the target sets nothing.
+pub fn inverse(
+    model: &FormantModel,
+    goal: &[Option<(f32, f32)>; FORMANTS],
+) -> Option<[f32; crate::forward::INPUTS]> {
+    let mut d2 = [0.0f32; 64];
+    let n = model.locals.len().min(d2.len());
+    let wsum: f32 = goal.iter().flatten().map(|&(_, w)| w).sum();
+    if n == 0 || wsum <= 0.0 {
+        return None;
+    }
+    let mut best = f32::INFINITY;
+    for (i, l) in model.locals[..n].iter().enumerate() {
+        let mut s = 0.0;
+        for (k, g) in goal.iter().enumerate() {
+            if let Some((hz, w)) = *g {
+                let z = (hz - l.value[k]) / (INVERSE_WIDTH * hz);
+                s += w * z * z;
+            }
+        }
+        d2[i] = 0.5 * s / wsum;
+        best = best.min(d2[i]);
+    }
+    let mut x = [0.0f32; crate::forward::INPUTS];
+    let mut total = 0.0;
+    for (i, l) in model.locals[..n].iter().enumerate() {
+        let e = d2[i] - best;
+        if e > crate::forward::NEGLIGIBLE {
+            continue;
+        }
+        let g = libm::expf(-e);
+        total += g;
+        for k in 0..x.len() {
+            x[k] += g * l.centre[k];
+        }
+    }
+    for v in &mut x {
+        *v /= total;
+    }
+    Some(x)
+}

@@ -52,13 +52,16 @@
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
 //! value, position and rate per channel, and level 2's plans and offsets.
 
+use crate::acoustic_goal::{self, FORMANTS, FormantModel};
 use crate::articulators::{ARTICULATORS, Articulator};
 use crate::command::MotorCommand;
 use crate::forward::{self, INPUTS, Input, OUTPUTS};
 use crate::muscle::MUSCLES;
 use crate::phonation::Phonation;
 use crate::postures::{Library, Posture, PostureKind};
-use crate::score::{Contour, Gesture, Score, TIERS, Target, Tier, tract_omega, tract_range};
+use crate::score::{
+    AcousticTarget, Contour, Gesture, Score, TIERS, Target, Tier, tract_omega, tract_range,
+};
 use crate::tract::{TRACT_VARIABLES, TractVariable, TractVariables};
 
 /// Number of command channels.
@@ -126,6 +129,13 @@ const TRACT_UNIT: [f32; OUTPUTS] = [1.0, 1.0, 0.1, 1.0, 0.1, 1.0];
 /// error of one unit per input scale (the neutral attractor of Saltzman & Munhall 1989).
 const NEUTRAL_PULL: f32 = 0.01;
 
+/// Level 3's unit of a formant's error of weight 1, Hz: an error of this much counts as a tract
+/// variable's error of one unit ([`TRACT_UNIT`]); a weight `w` divides it by `√w`.
+const FORMANT_UNIT_HZ: f32 = 10.0;
+
+/// Equations of one Gauss–Newton step: the modelled tract variables and the formants.
+const ROWS: usize = OUTPUTS + FORMANTS;
+
 /// Level 2 may move a shaping command this many of the model's input scales from level 1's.
 const MAX_OFFSET_SCALES: f32 = 20.0;
 
@@ -147,7 +157,21 @@ struct Level2 {
     /// Velic and glottal aperture commands while driven.
     velic_cm2: Option<f32>,
     glottal_cm2: Option<f32>,
-    /// Whether level 2 acts at all.
+    /// Level 3: planned value of each formant (Hz), its rate (Hz/s), natural frequency
+    /// (rad/s), damping ratio and error unit (Hz).
+    f: [f32; FORMANTS],
+    fdot: [f32; FORMANTS],
+    f_omega: [f32; FORMANTS],
+    f_zeta: [f32; FORMANTS],
+    f_unit: [f32; FORMANTS],
+    /// Bit per formant: being driven (by a gesture, or back to level 1's value after one).
+    f_driven: u8,
+    /// Level 3's anchor: the offset from level 1's commands around which the step is taken,
+    /// planned toward the inverse model's commands ([`acoustic_goal::inverse`]) while an
+    /// acoustic gesture is on, and back to zero after it; and its rate per second.
+    anchor: [f32; INPUTS],
+    anchor_rate: [f32; INPUTS],
+    /// Whether level 2 (or 3) acts at all.
     engaged: bool,
 }
 
@@ -161,6 +185,14 @@ impl Level2 {
         offset: [0.0; INPUTS],
         velic_cm2: None,
         glottal_cm2: None,
+        f: [0.0; FORMANTS],
+        fdot: [0.0; FORMANTS],
+        f_omega: [0.0; FORMANTS],
+        f_zeta: [1.0; FORMANTS],
+        f_unit: [FORMANT_UNIT_HZ; FORMANTS],
+        f_driven: 0,
+        anchor: [0.0; INPUTS],
+        anchor_rate: [0.0; INPUTS],
         engaged: false,
     };
 }
@@ -170,6 +202,7 @@ impl Level2 {
 pub struct Controller {
     library: Library,
     forward: forward::Model<'static>,
+    formants: FormantModel,
     rest: [f32; CHANNELS],
     channels: [Channel; CHANNELS],
     level2: Level2,
@@ -193,6 +226,7 @@ impl Controller {
         let mut c = Controller {
             library,
             forward: forward::LEARNED,
+            formants: acoustic_goal::LEARNED,
             level2: Level2::IDLE,
             rest: r,
             channels: [Channel {
@@ -288,7 +322,7 @@ impl Controller {
                 None => [None; CHANNELS],
             },
             // Level 2 drives these; level 1 leaves the channels to the tiers underneath.
-            Target::Tract(_) => [None; CHANNELS],
+            Target::Tract(_) | Target::Acoustic(_) => [None; CHANNELS],
             Target::Value(v) => {
                 let mut c = [None; CHANNELS];
                 match tier {
@@ -426,7 +460,7 @@ impl Controller {
             };
         }
         self.started = true;
-        if score.has_tract_targets() || self.level2.engaged {
+        if score.has_tract_targets() || score.has_acoustic_targets() || self.level2.engaged {
             self.level2_frame(score, t_s, dt_s);
         }
         self.commands(score, t_s)
@@ -465,6 +499,27 @@ impl Controller {
         core::array::from_fn(|i| {
             (weight[i] > 0.0).then(|| (sum[i] / weight[i], heaviest[i].1, heaviest[i].2))
         })
+    }
+
+    /// The acoustic target of the vowel tier at `t_s` (the latest vowel gesture that has
+    /// started), with the natural frequency of its transition.
+    fn acoustic_target<const G: usize, const B: usize>(
+        score: &Score<G, B>,
+        t_s: f32,
+    ) -> Option<(AcousticTarget, f32)> {
+        match score
+            .gestures(Tier::Vowel)
+            .iter()
+            .rev()
+            .find(|g| g.start_s <= t_s)
+        {
+            Some(Gesture {
+                target: Target::Acoustic(at),
+                transition_s,
+                ..
+            }) => Some((*at, tract_omega(*transition_s))),
+            _ => None,
+        }
     }
 
     /// Level 2 (see `docs/hierarchy.md`): moves each driven tract variable's plan one frame
@@ -539,50 +594,132 @@ impl Controller {
         l2.velic_cm2 = bit(TractVariable::Velic).then(|| l2.z[TractVariable::Velic.index()]);
         l2.glottal_cm2 = bit(TractVariable::Glottal).then(|| l2.z[TractVariable::Glottal.index()]);
 
+        // Level 3: each driven formant planned as a tract variable is, through the formant
+        // model (evaluated only while some formant is driven).
+        let acoustic = Self::acoustic_target(score, t_s);
+        let (fy, fjac) = if acoustic.is_some() || l2.f_driven != 0 {
+            self.formants.eval(&x)
+        } else {
+            ([0.0; FORMANTS], [[0.0; INPUTS]; FORMANTS])
+        };
+        for n in 0..FORMANTS {
+            let bit = 1u8 << n;
+            let set = acoustic
+                .and_then(|(at, omega)| at.get(n).map(|hz| (hz, omega, at.damping, at.weights[n])));
+            let goal = match set {
+                Some((goal, omega, zeta, weight)) => {
+                    if l2.f_driven & bit == 0 {
+                        l2.f[n] = fy[n];
+                        l2.fdot[n] = 0.0;
+                        l2.f_driven |= bit;
+                    }
+                    l2.f_omega[n] = omega;
+                    l2.f_zeta[n] = zeta;
+                    l2.f_unit[n] = FORMANT_UNIT_HZ / libm::sqrtf(weight);
+                    goal
+                }
+                None if l2.f_driven & bit != 0 => {
+                    // Back to the model's value at level 1's commands.
+                    let mut f1 = fy[n];
+                    for k in 0..INPUTS {
+                        f1 -= fjac[n][k] * l2.offset[k];
+                    }
+                    f1
+                }
+                None => continue,
+            };
+            let (w, zeta) = (l2.f_omega[n], l2.f_zeta[n]);
+            let den = 1.0 + 2.0 * zeta * w * dt_s + w * w * dt_s * dt_s;
+            l2.fdot[n] = (l2.fdot[n] + dt_s * w * w * (goal - l2.f[n])) / den;
+            l2.f[n] += dt_s * l2.fdot[n];
+            if set.is_none()
+                && libm::fabsf(l2.f[n] - goal) < 0.1
+                && libm::fabsf(l2.fdot[n]) * 0.01 < 0.1
+            {
+                l2.f_driven &= !bit; // handed back to level 1
+            }
+        }
+
+        // The anchor follows a damped second-order system toward the inverse model's commands
+        // (as an offset from level 1's), or back to zero.
+        let aim = acoustic.and_then(|(at, _)| {
+            let goal = core::array::from_fn(|n| at.get(n).map(|hz| (hz, at.weights[n])));
+            acoustic_goal::inverse(&self.formants, &goal)
+        });
+        let moving = aim.is_some() || l2.anchor.iter().any(|&a| a != 0.0);
+        if moving {
+            let (w, zeta) = (l2.f_omega[0].max(l2.f_omega[1]), l2.f_zeta[0]);
+            let den = 1.0 + 2.0 * zeta * w * dt_s + w * w * dt_s * dt_s;
+            let mut settled = aim.is_none();
+            for k in 0..INPUTS {
+                let goal = aim.map_or(0.0, |c| c[k] - level1[k]);
+                l2.anchor_rate[k] =
+                    (l2.anchor_rate[k] + dt_s * w * w * (goal - l2.anchor[k])) / den;
+                l2.anchor[k] += dt_s * l2.anchor_rate[k];
+                let tol = 1e-4 * model.scale[k];
+                settled &=
+                    libm::fabsf(l2.anchor[k]) < tol && libm::fabsf(l2.anchor_rate[k]) * 0.01 < tol;
+            }
+            if settled {
+                l2.anchor = [0.0; INPUTS];
+                l2.anchor_rate = [0.0; INPUTS];
+            }
+        }
+
         // The offset w = offset + dx minimises |J w − (z − ŷ + J offset)|²/u² + ρ |S⁻¹ w|² over
-        // the driven variables: w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J offset), a system of
-        // one equation per driven variable.
-        let mut rows = [0usize; OUTPUTS];
+        // the driven tract variables and formants: w = S² Jᵀ (J S² Jᵀ + ρ u²)⁻¹ (z − ŷ + J
+        // offset), a system of one equation per driven variable or formant.
+        let mut jr = [[0.0f32; INPUTS]; ROWS];
+        let mut rhs = [0.0f32; ROWS];
+        let mut unit = [0.0f32; ROWS];
         let mut m = 0;
         for r in 0..OUTPUTS {
             if l2.driven & (1 << r) != 0 {
-                rows[m] = r;
+                jr[m] = jac[r];
+                rhs[m] = l2.z[r] - y[r];
+                unit[m] = TRACT_UNIT[r];
+                m += 1;
+            }
+        }
+        for n in 0..FORMANTS {
+            if l2.f_driven & (1 << n) != 0 {
+                jr[m] = fjac[n];
+                rhs[m] = l2.f[n] - fy[n];
+                unit[m] = l2.f_unit[n];
                 m += 1;
             }
         }
         if m > 0 || l2.offset.iter().any(|&o| o != 0.0) {
             let s2: [f32; INPUTS] = core::array::from_fn(|k| model.scale[k] * model.scale[k]);
-            let mut a = [[0.0f32; OUTPUTS]; OUTPUTS];
-            let mut b = [0.0f32; OUTPUTS];
+            let mut a = [[0.0f32; ROWS]; ROWS];
+            let mut b = [0.0f32; ROWS];
             for i in 0..m {
-                let ri = rows[i];
-                let mut rhs = l2.z[ri] - y[ri];
+                let mut r = rhs[i];
                 for k in 0..INPUTS {
-                    rhs += jac[ri][k] * l2.offset[k];
+                    r += jr[i][k] * (l2.offset[k] - l2.anchor[k]);
                 }
-                b[i] = rhs;
+                b[i] = r;
                 for j in i..m {
-                    let rj = rows[j];
                     let mut v = 0.0;
                     for k in 0..INPUTS {
-                        v += jac[ri][k] * s2[k] * jac[rj][k];
+                        v += jr[i][k] * s2[k] * jr[j][k];
                     }
                     a[i][j] = v;
                     a[j][i] = v;
                 }
-                a[i][i] += NEUTRAL_PULL * TRACT_UNIT[ri] * TRACT_UNIT[ri];
+                a[i][i] += NEUTRAL_PULL * unit[i] * unit[i];
             }
             let lam = solve(a, b, m);
             for k in 0..INPUTS {
                 let mut w = 0.0;
                 for i in 0..m {
-                    w += jac[rows[i]][k] * lam[i];
+                    w += jr[i][k] * lam[i];
                 }
                 let lim = MAX_OFFSET_SCALES * model.scale[k];
-                l2.offset[k] = (s2[k] * w).clamp(-lim, lim);
+                l2.offset[k] = (l2.anchor[k] + s2[k] * w).clamp(-lim, lim);
             }
         }
-        l2.engaged = l2.driven != 0;
+        l2.engaged = l2.driven != 0 || l2.f_driven != 0 || l2.anchor.iter().any(|&a| a != 0.0);
         if !l2.engaged {
             l2.offset = [0.0; INPUTS];
         }
@@ -626,8 +763,8 @@ impl Controller {
 
 /// Solves the first `n` equations of the symmetric positive definite `a x = b` by Gaussian
 /// elimination (no pivoting needed: the diagonal holds the neutral pull).
-fn solve(mut a: [[f32; OUTPUTS]; OUTPUTS], mut b: [f32; OUTPUTS], n: usize) -> [f32; OUTPUTS] {
-    let n = n.min(OUTPUTS);
+fn solve(mut a: [[f32; ROWS]; ROWS], mut b: [f32; ROWS], n: usize) -> [f32; ROWS] {
+    let n = n.min(ROWS);
     for c in 0..n {
         let p = a[c][c];
         for r in c + 1..n {
@@ -638,7 +775,7 @@ fn solve(mut a: [[f32; OUTPUTS]; OUTPUTS], mut b: [f32; OUTPUTS], n: usize) -> [
             b[r] -= f * b[c];
         }
     }
-    let mut x = [0.0f32; OUTPUTS];
+    let mut x = [0.0f32; ROWS];
     for r in (0..n).rev() {
         let mut s = b[r];
         for k in r + 1..n {

@@ -7,7 +7,8 @@
 //!
 //! A [`Gesture`] is active from `start_s` to `end_s` (s); it aims at a [`Target`] — a posture of
 //! the posture library, on the velum and glottis tiers a value (port area, glottal abduction,
-//! cm²), or values of tract variables ([`TractTarget`], the controller's level 2) — and reaches it over `transition_s`, the time of the constant-rate shift of
+//! cm²), values of tract variables ([`TractTarget`], the controller's level 2), or formants
+//! ([`AcousticTarget`], level 3) — and reaches it over `transition_s`, the time of the constant-rate shift of
 //! its commands (Payan & Perrier 1997). Gestures on one tier are ordered and never overlap;
 //! gestures on different tiers overlap freely, and the controller blends them (a consonant on
 //! `tongue_body` takes over the muscles it needs from the vowel underneath, then hands them
@@ -168,6 +169,94 @@ pub enum Target {
     Value(f32),
     /// Values of tract variables (level 2 of the controller, `docs/hierarchy.md`).
     Tract(TractTarget),
+    /// Formants (level 3 of the controller, `docs/hierarchy.md`); vowel tier only.
+    Acoustic(AcousticTarget),
+}
+
+/// Number of formants an acoustic target may set (F1, F2, F3).
+pub const TARGET_FORMANTS: usize = 3;
+
+/// The range an acoustic target may ask of formant `n` (0 for F1), Hz: F1 150–1200, F2
+/// 500–3000, F3 1500–4000 (wider than any adult vowel of Hillenbrand et al. 1995).
+pub const fn formant_range(n: usize) -> (f32, f32) {
+    match n {
+        0 => (150.0, 1200.0),
+        1 => (500.0, 3000.0),
+        _ => (1500.0, 4000.0),
+    }
+}
+
+/// An acoustic target: values for some of F1, F2, F3 (Hz), each with its weight in the
+/// controller's least-squares step, and the damping ratio of the planned formant trajectory.
+///
+/// Each set formant is planned as a damped second-order system from the formant the forward
+/// model predicts at the present commands toward its value, as a tract variable is
+/// ([`TractTarget`], `ω = 4.744 / transition_s`); the commands follow the plan through the
+/// learned formant model ([`crate::acoustic_goal`]). A formant's error counts in units of
+/// 10 Hz divided by the square root of its weight: weight 4 makes 5 Hz of that formant count as
+/// much as 10 Hz of a formant of weight 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AcousticTarget {
+    values: [f32; TARGET_FORMANTS],
+    /// Weight of each formant, > 0 (used only where the formant is set). Default 1.
+    pub weights: [f32; TARGET_FORMANTS],
+    set: u8,
+    /// Damping ratio ζ, > 0. Default 1 (critically damped).
+    pub damping: f32,
+}
+
+impl Default for AcousticTarget {
+    fn default() -> Self {
+        AcousticTarget::new()
+    }
+}
+
+impl AcousticTarget {
+    /// A target that sets nothing yet, weights 1, critically damped.
+    pub const fn new() -> Self {
+        AcousticTarget {
+            values: [0.0; TARGET_FORMANTS],
+            weights: [1.0; TARGET_FORMANTS],
+            set: 0,
+            damping: 1.0,
+        }
+    }
+
+    /// This target with formant `n` (0 for F1) aimed at `hz`.
+    pub const fn with(mut self, n: usize, hz: f32) -> Self {
+        if n < TARGET_FORMANTS {
+            self.values[n] = hz;
+            self.set |= 1 << n;
+        }
+        self
+    }
+
+    /// This target with formant `n`'s weight `w`.
+    pub const fn weighted(mut self, n: usize, w: f32) -> Self {
+        if n < TARGET_FORMANTS {
+            self.weights[n] = w;
+        }
+        self
+    }
+
+    /// The value formant `n` aims at, Hz, if it is set.
+    pub const fn get(&self, n: usize) -> Option<f32> {
+        if n < TARGET_FORMANTS && self.set & (1 << n) != 0 {
+            Some(self.values[n])
+        } else {
+            None
+        }
+    }
+
+    /// Whether no formant is set.
+    pub const fn is_empty(&self) -> bool {
+        self.set == 0
+    }
+
+    /// The set formants: index (0 for F1), value (Hz) and weight.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, f32, f32)> + '_ {
+        (0..TARGET_FORMANTS).filter_map(|n| self.get(n).map(|x| (n, x, self.weights[n])))
+    }
 }
 
 /// The range a tract-variable target may ask for, in the variable's unit.
@@ -401,6 +490,20 @@ pub enum ScoreError {
         /// Index.
         index: usize,
     },
+    /// An acoustic target that sets no formant.
+    AcousticEmpty {
+        /// The tier.
+        tier: Tier,
+        /// Index.
+        index: usize,
+    },
+    /// An acoustic target on a tier other than the vowel tier.
+    AcousticNotOnTier {
+        /// The tier.
+        tier: Tier,
+        /// Index.
+        index: usize,
+    },
     /// A tract variable the tier does not own (see [`tier_sets`]).
     TractNotOnTier {
         /// The tier.
@@ -410,13 +513,14 @@ pub enum ScoreError {
         /// The variable.
         variable: TractVariable,
     },
-    /// A tract variable's value, a weight or a damping ratio out of range (or not finite).
+    /// A tract variable's or a formant's value, a weight or a damping ratio out of range (or
+    /// not finite).
     TractOutOfRange {
         /// The tier.
         tier: Tier,
         /// Index.
         index: usize,
-        /// The key: a variable's name, `weight` or `damping`.
+        /// The key: a variable's name, `f1_hz`.., `weight`, `f1_weight`.. or `damping`.
         key: &'static str,
         /// The value.
         value: f32,
@@ -548,6 +652,19 @@ impl fmt::Display for ScoreError {
                 tier.name(),
                 index + 1
             ),
+            ScoreError::AcousticEmpty { tier, index } => write!(
+                f,
+                "{} #{}: an acoustic target must set at least one of f1_hz, f2_hz, f3_hz",
+                tier.name(),
+                index + 1
+            ),
+            ScoreError::AcousticNotOnTier { tier, index } => write!(
+                f,
+                "{} #{}: acoustic targets are for the `vowel` tier, not `{}`",
+                tier.name(),
+                index + 1,
+                tier.name()
+            ),
             ScoreError::TractNotOnTier {
                 tier,
                 index,
@@ -601,6 +718,8 @@ pub struct Score<const G: usize, const B: usize> {
     lung: Vec<Breakpoint, B>,
     /// Some gesture has a [`Target::Tract`].
     tract: bool,
+    /// Some gesture has a [`Target::Acoustic`].
+    acoustic: bool,
 }
 
 impl<const G: usize, const B: usize> Default for Score<G, B> {
@@ -627,6 +746,39 @@ fn check_time(place: Place, index: usize, field: Field, v: f32) -> Result<(), Sc
     }
     if v > MAX_DURATION_S + MAX_TRANSITION_S {
         return Err(ScoreError::TooLong { place, t_s: v });
+    }
+    Ok(())
+}
+
+fn check_acoustic(tier: Tier, index: usize, at: &AcousticTarget) -> Result<(), ScoreError> {
+    if tier != Tier::Vowel {
+        return Err(ScoreError::AcousticNotOnTier { tier, index });
+    }
+    if at.is_empty() {
+        return Err(ScoreError::AcousticEmpty { tier, index });
+    }
+    const HZ: [&str; TARGET_FORMANTS] = ["f1_hz", "f2_hz", "f3_hz"];
+    const W: [&str; TARGET_FORMANTS] = ["f1_weight", "f2_weight", "f3_weight"];
+    let out = |key, value, (min, max): (f32, f32)| ScoreError::TractOutOfRange {
+        tier,
+        index,
+        key,
+        value,
+        min,
+        max,
+    };
+    for (n, x, w) in at.iter() {
+        let (min, max) = formant_range(n);
+        if !(x.is_finite() && (min..=max).contains(&x)) {
+            return Err(out(HZ[n], x, (min, max)));
+        }
+        if !(w.is_finite() && w > 0.0 && w <= 100.0) {
+            return Err(out(W[n], w, (0.0, 100.0)));
+        }
+    }
+    let d = at.damping;
+    if !(d.is_finite() && d > 0.0 && d <= 100.0) {
+        return Err(out("damping", d, (0.0, 100.0)));
     }
     Ok(())
 }
@@ -679,6 +831,7 @@ impl<const G: usize, const B: usize> Score<G, B> {
             f0: Vec::new(),
             lung: Vec::new(),
             tract: false,
+            acoustic: false,
         }
     }
 
@@ -749,6 +902,9 @@ impl<const G: usize, const B: usize> Score<G, B> {
         if let Target::Tract(tt) = g.target {
             check_tract(tier, index, &tt)?;
         }
+        if let Target::Acoustic(at) = g.target {
+            check_acoustic(tier, index, &at)?;
+        }
         if let Some(prev) = list.last()
             && g.start_s < prev.end_s
         {
@@ -762,8 +918,10 @@ impl<const G: usize, const B: usize> Score<G, B> {
         self.tiers[tier.index()]
             .push(g)
             .map_err(|_| ScoreError::Full { place, capacity: G })?;
-        if matches!(g.target, Target::Tract(_)) {
-            self.tract = true;
+        match g.target {
+            Target::Tract(_) => self.tract = true,
+            Target::Acoustic(_) => self.acoustic = true,
+            _ => {}
         }
         Ok(())
     }
@@ -772,6 +930,11 @@ impl<const G: usize, const B: usize> Score<G, B> {
     /// then).
     pub const fn has_tract_targets(&self) -> bool {
         self.tract
+    }
+
+    /// Whether any gesture has an acoustic target (the controller's level 3 runs only then).
+    pub const fn has_acoustic_targets(&self) -> bool {
+        self.acoustic
     }
 
     /// Appends a breakpoint to `contour`, after the ones already there.

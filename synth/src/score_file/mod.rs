@@ -34,8 +34,8 @@ use locate::Step;
 use schema::{BreakpointDoc, GestureDoc, ScoreDoc, TargetDoc};
 use std::path::Path;
 use tractus_core::score::{
-    Breakpoint, Contour, Field, Gesture, MAX_DURATION_S, MAX_TRANSITION_S, PostureNames, Score,
-    ScoreError, TIERS, Target, Tier, TractTarget, tier_sets,
+    AcousticTarget, Breakpoint, Contour, Field, Gesture, MAX_DURATION_S, MAX_TRANSITION_S,
+    PostureNames, Score, ScoreError, TARGET_FORMANTS, TIERS, Target, Tier, TractTarget, tier_sets,
 };
 use tractus_core::tract::TractVariable;
 
@@ -620,6 +620,17 @@ fn gesture_fault(tier: Tier, index: usize, docs: &[GestureDoc], e: ScoreError) -
                 tier_variables(tier)
             ),
         ),
+        ScoreError::AcousticEmpty { .. } => Fault::new(
+            spot("target"),
+            "the acoustic target sets no formant (give `f1_hz`, `f2_hz` or `f3_hz`)".to_string(),
+        ),
+        ScoreError::AcousticNotOnTier { .. } => Fault::new(
+            spot("target"),
+            format!(
+                "an acoustic target is for the `vowel` tier, not `{}`",
+                tier.name()
+            ),
+        ),
         ScoreError::TractOutOfRange {
             key,
             value,
@@ -713,6 +724,73 @@ fn tier_variables(tier: Tier) -> String {
         .map(|v| format!("`{}`", v.name()))
         .collect();
     names.join(", ")
+}
+
+/// The keys of F1, F2, F3 in an acoustic target table, Hz.
+pub(crate) const FORMANT_KEYS: [&str; TARGET_FORMANTS] = ["f1_hz", "f2_hz", "f3_hz"];
+/// The keys of their weights.
+pub(crate) const WEIGHT_KEYS: [&str; TARGET_FORMANTS] = ["f1_weight", "f2_weight", "f3_weight"];
+
+/// Whether a target table is an acoustic target: it has a formant's or a formant weight's key.
+fn is_acoustic(entries: &[(String, f64)]) -> bool {
+    entries
+        .iter()
+        .any(|(k, _)| FORMANT_KEYS.contains(&k.as_str()) || WEIGHT_KEYS.contains(&k.as_str()))
+}
+
+/// The acoustic target of a target table: `f1_hz` `f2_hz` `f3_hz`, their weights `f1_weight`
+/// `f2_weight` `f3_weight`, and `damping`.
+fn acoustic_target(
+    tier: Tier,
+    index: usize,
+    entries: &[(String, f64)],
+) -> std::result::Result<Target, Fault> {
+    let spot = || Spot::gesture(tier, index, Some("target"));
+    let mut at = AcousticTarget::new();
+    for (key, value) in entries {
+        let x = *value as f32;
+        if !x.is_finite() {
+            return Err(Fault::new(spot(), not_finite(key, *value)));
+        }
+        let k = key.as_str();
+        if let Some(n) = FORMANT_KEYS.iter().position(|&f| f == k) {
+            at = at.with(n, x);
+        } else if let Some(n) = WEIGHT_KEYS.iter().position(|&f| f == k) {
+            at = at.weighted(n, x);
+        } else if k == "damping" {
+            at.damping = x;
+        } else {
+            let keys = FORMANT_KEYS
+                .into_iter()
+                .chain(WEIGHT_KEYS)
+                .chain(["damping"]);
+            let hint = match nearest(k, keys) {
+                Some(n) => format!(" — did you mean `{n}`?"),
+                None => String::new(),
+            };
+            return Err(Fault::new(
+                spot(),
+                format!(
+                    "unknown key {} in an acoustic target{hint} (it sets `f1_hz`, `f2_hz`, \
+                     `f3_hz`, their weights `f1_weight`.. and `damping`; tract variables go in \
+                     a target of their own)",
+                    quoted(k)
+                ),
+            ));
+        }
+    }
+    for n in 0..TARGET_FORMANTS {
+        if at.get(n).is_none() && at.weights[n] != 1.0 {
+            return Err(Fault::new(
+                spot(),
+                format!(
+                    "`{}` is given but `{}` is not",
+                    WEIGHT_KEYS[n], FORMANT_KEYS[n]
+                ),
+            ));
+        }
+    }
+    Ok(Target::Acoustic(at))
 }
 
 /// The tract target of a target table: tract variables by name, `weight` and `damping`.
@@ -810,6 +888,9 @@ fn build<L: PostureNames + ?Sized>(
                     }
                 },
                 TargetDoc::Number(v) => Target::Value(*v as f32),
+                TargetDoc::Table(entries) if is_acoustic(entries) => {
+                    acoustic_target(tier, index, entries)?
+                }
                 TargetDoc::Table(entries) => tract_target(tier, index, entries)?,
             };
             let gesture = Gesture {

@@ -4,7 +4,7 @@
 //! Numbers are written in the shortest decimal form that reads back to the same `f32` through
 //! the reader (which parses an `f64` and rounds it), so a written score reads back equal.
 
-use super::{CONTOURS, Format, contour_key};
+use super::{CONTOURS, FORMANT_KEYS, Format, WEIGHT_KEYS, contour_key};
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
 use tractus_core::score::{PostureNames, Score, TIERS, Target};
@@ -39,8 +39,8 @@ fn toml_string(s: &str) -> String {
     out
 }
 
-/// The text of a target: a quoted posture name, a number, or a table of tract variables (JSON
-/// or TOML inline, by `quote`'s format).
+/// The text of a target: a quoted posture name, a number, or a table of tract variables or of
+/// formants (JSON or TOML inline, by `quote`'s format).
 fn target_text<L: PostureNames + ?Sized>(
     target: Target,
     lib: &L,
@@ -50,16 +50,31 @@ fn target_text<L: PostureNames + ?Sized>(
         Format::Json => json_string,
         Format::Toml => toml_string,
     };
+    let json = format == Format::Json;
+    let (sep, open, close) = if json {
+        (": ", "{", "}")
+    } else {
+        (" = ", "{ ", " }")
+    };
+    let key = |k: &str| if json { json_string(k) } else { k.to_string() };
     match target {
         Target::Value(v) => Ok(number(v)),
+        Target::Acoustic(at) => {
+            let mut parts: Vec<String> = at
+                .iter()
+                .map(|(n, x, _)| format!("{}{sep}{}", key(FORMANT_KEYS[n]), number(x)))
+                .collect();
+            for (n, _, w) in at.iter() {
+                if w != 1.0 {
+                    parts.push(format!("{}{sep}{}", key(WEIGHT_KEYS[n]), number(w)));
+                }
+            }
+            if at.damping != 1.0 {
+                parts.push(format!("{}{sep}{}", key("damping"), number(at.damping)));
+            }
+            Ok(format!("{open}{}{close}", parts.join(", ")))
+        }
         Target::Tract(tt) => {
-            let json = format == Format::Json;
-            let (sep, open, close) = if json {
-                (": ", "{", "}")
-            } else {
-                (" = ", "{ ", " }")
-            };
-            let key = |k: &str| if json { json_string(k) } else { k.to_string() };
             let mut parts: Vec<String> = tt
                 .iter()
                 .map(|(v, x)| format!("{}{sep}{}", key(v.name()), number(x)))
