@@ -133,6 +133,10 @@ const NEUTRAL_PULL: f32 = 0.01;
 /// variable's error of one unit ([`TRACT_UNIT`]); a weight `w` divides it by `√w`.
 const FORMANT_UNIT_HZ: f32 = 10.0;
 
+/// Level 3's lead on its anchor, s: the commands run ahead of the anchor by this much of its
+/// rate, so that the plant, which lags a held command, follows the planned equilibrium.
+const ANCHOR_LEAD_S: f32 = 0.04;
+
 /// Equations of one Gauss–Newton step: the modelled tract variables and the formants.
 const ROWS: usize = OUTPUTS + FORMANTS;
 
@@ -734,7 +738,7 @@ impl Controller {
         let mut value: [f32; CHANNELS] = core::array::from_fn(|k| self.channels[k].value);
         if l2.engaged {
             for k in 0..INPUTS {
-                value[input_channel(k)] += l2.offset[k];
+                value[input_channel(k)] += l2.offset[k] + ANCHOR_LEAD_S * l2.anchor_rate[k];
             }
             if let Some(v) = l2.velic_cm2 {
                 value[VELUM] = v;
