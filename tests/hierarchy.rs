@@ -165,12 +165,15 @@ fn learn_check_reproduces_the_compiled_in_forward_model() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(
-        stdout.contains("compiled-in table is what learning gives"),
+        stdout.contains("compiled-in tables are what learning gives"),
         "{stdout}"
     );
-    // The held-out report names every modelled tract variable.
+    // The held-out report names every modelled tract variable and formant.
     for v in &TractVariable::ALL[..6] {
         assert!(stdout.contains(v.name()), "{stdout}");
+    }
+    for f in ["F1_hz", "F2_hz", "F3_hz"] {
+        assert!(stdout.contains(f), "{stdout}");
     }
 }
 
@@ -181,6 +184,10 @@ fn learn_refuses_an_unwritable_table_before_running() {
         &["/nonexistent-dir/x/table.rs"],
     );
     cli::assert_refused(&["learn", "--check", "--out", "x.rs"], &["--out"]);
+    cli::assert_refused(
+        &["learn", "--acoustic-out", "/nonexistent-dir/y/table.rs"],
+        &["/nonexistent-dir/y/table.rs"],
+    );
 }
 
 /// The learned model against fresh runs of the plant: perturbations of each vowel that learning
@@ -560,8 +567,11 @@ fn acoustic_score(f: [f32; 2], transition_s: f32) -> Score<8, 8> {
 /// taken over the same 50 ms, is at F1 +10.0 % at 150 ms and +3.8 % at 200 ms.
 const NOT_YET_MET_AT_150_MS: &[&str] = &["i", "æ", "o"];
 
+/// A vowel, its F1 and F2 goal (Hz) and the relative errors reached (`None`: tract closed).
+type Reached = (&'static str, [f32; 2], Option<[f64; 2]>);
+
 /// F1 and F2 of each vowel's acoustic target, relative error at `at_s`.
-fn acoustic_errors(at_s: f32) -> Vec<(&'static str, [f32; 2], Option<[f64; 2]>)> {
+fn acoustic_errors(at_s: f32) -> Vec<Reached> {
     vowel_goals()
         .into_iter()
         .map(|(v, goal)| {
@@ -572,7 +582,7 @@ fn acoustic_errors(at_s: f32) -> Vec<(&'static str, [f32; 2], Option<[f64; 2]>)>
         .collect()
 }
 
-fn error_table(errors: &[(&str, [f32; 2], Option<[f64; 2]>)]) -> String {
+fn error_table(errors: &[Reached]) -> String {
     errors
         .iter()
         .map(|(v, g, e)| match e {
@@ -588,7 +598,7 @@ fn error_table(errors: &[(&str, [f32; 2], Option<[f64; 2]>)]) -> String {
         .collect()
 }
 
-fn misses(errors: &[(&'static str, [f32; 2], Option<[f64; 2]>)]) -> Vec<&'static str> {
+fn misses(errors: &[Reached]) -> Vec<&'static str> {
     errors
         .iter()
         .filter(|(_, _, e)| e.is_none_or(|e| e.iter().any(|x| x.abs() > 0.05)))

@@ -27,6 +27,7 @@ fn posture(g: &Gesture) -> &'static str {
         Target::Posture(PostureId(i)) => NAMES[i as usize],
         Target::Value(v) => panic!("a posture, not {v}"),
         Target::Tract(tt) => panic!("a posture, not {tt:?}"),
+        Target::Acoustic(at) => panic!("a posture, not {at:?}"),
     }
 }
 

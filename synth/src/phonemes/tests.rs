@@ -39,6 +39,7 @@ fn name(t: Target) -> String {
         Target::Posture(PostureId(i)) => NAMES[i as usize].to_owned(),
         Target::Value(v) => format!("{v}"),
         Target::Tract(tt) => format!("{tt:?}"),
+        Target::Acoustic(at) => format!("{at:?}"),
     }
 }
 

@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use std::path::Path;
-use tractus_core::score::{MAX_DURATION_S, MAX_TRANSITION_S, TIERS, Target};
+use tractus_core::score::{MAX_DURATION_S, MAX_TRANSITION_S, TIERS, Target, Tier};
 use tractus_synth::Error;
 use tractus_synth::score_file::{CONTOURS, Format, HostScore, parse, to_json, to_toml};
 
@@ -42,6 +42,16 @@ pub fn assert_invariants(s: &HostScore, names: &[&str]) {
                         assert!(x.is_finite() && (lo..=hi).contains(&x), "{var:?} {x}");
                     }
                     assert!(tt.weight > 0.0 && tt.damping > 0.0, "{tt:?}");
+                }
+                Target::Acoustic(at) => {
+                    assert_eq!(tier, Tier::Vowel, "{at:?}");
+                    assert!(!at.is_empty(), "{at:?}");
+                    for (n, x, w) in at.iter() {
+                        let (lo, hi) = tractus_core::score::formant_range(n);
+                        assert!(x.is_finite() && (lo..=hi).contains(&x), "F{} {x}", n + 1);
+                        assert!(w > 0.0, "{at:?}");
+                    }
+                    assert!(at.damping > 0.0, "{at:?}");
                 }
             }
         }
