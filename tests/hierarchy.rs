@@ -683,3 +683,48 @@ fn bad_acoustic_targets_are_refused_where_they_are() {
         "{e}"
     );
 }
+
+#[test]
+fn after_an_acoustic_gesture_the_commands_return_to_what_the_postures_give() {
+    // [u]'s formants for 0.2 s, then the [a] posture; against the [a] posture alone from 0.2 s,
+    // whose level-1 commands are the same: once level 3 has handed back, the commands agree.
+    let speaker = Speaker::generic_male();
+    let rest = MotorCommand::rest(&speaker);
+    let a = Target::Posture(LIBRARY.id("a").unwrap());
+    let vowel = |target, start_s, end_s| Gesture {
+        start_s,
+        end_s,
+        target,
+        transition_s: 0.05,
+    };
+    let mut with_goal: Score<8, 8> = Score::new();
+    let u = AcousticTarget::new().with(0, 380.0).with(1, 992.0);
+    with_goal
+        .push_gesture(Tier::Vowel, vowel(Target::Acoustic(u), 0.0, 0.2))
+        .unwrap();
+    with_goal
+        .push_gesture(Tier::Vowel, vowel(a, 0.2, 0.8))
+        .unwrap();
+    let mut posture_only: Score<8, 8> = Score::new();
+    posture_only
+        .push_gesture(Tier::Vowel, vowel(a, 0.2, 0.8))
+        .unwrap();
+    let dt = 0.002;
+    let mut c1 = Controller::new(LIBRARY, &rest);
+    let mut c2 = Controller::new(LIBRARY, &rest);
+    let (mut during, mut end) = (0.0f32, (rest, rest));
+    for k in 1..=400 {
+        let t = k as f32 * dt;
+        let (x1, _) = c1.frame(&with_goal, t, dt);
+        let (x2, _) = c2.frame(&posture_only, t, dt);
+        if k == 90 {
+            // During the acoustic gesture level 3 moves the commands away from rest.
+            during = (0..7)
+                .map(|m| (x1.delta_lambda_mm[m] - x2.delta_lambda_mm[m]).abs())
+                .fold(0.0, f32::max);
+        }
+        end = (x1, x2);
+    }
+    assert!(during > 1.0, "{during}");
+    assert_eq!(end.0, end.1);
+}

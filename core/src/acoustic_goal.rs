@@ -94,3 +94,70 @@ pub fn inverse(
     }
     Some(x)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::forward::INPUTS;
+
+    const LOCALS: [Local<FORMANTS>; 2] = [
+        Local {
+            name: "low",
+            centre: [0.0; INPUTS],
+            value: [300.0, 900.0, 2300.0],
+            jacobian: [[0.0; INPUTS]; FORMANTS],
+        },
+        Local {
+            name: "high",
+            centre: [4.0; INPUTS],
+            value: [700.0, 1200.0, 2500.0],
+            jacobian: [[0.0; INPUTS]; FORMANTS],
+        },
+    ];
+    const M: FormantModel = Model {
+        scale: [1.0; INPUTS],
+        width: 1.0,
+        locals: &LOCALS,
+    };
+
+    #[test]
+    fn the_inverse_proposes_the_centre_whose_formants_match_the_goal() {
+        let x = inverse(&M, &[Some((700.0, 1.0)), Some((1200.0, 1.0)), None]).unwrap();
+        assert!(x.iter().all(|&v| (v - 4.0).abs() < 1e-3), "{x:?}");
+        let x = inverse(&M, &[Some((300.0, 1.0)), None, None]).unwrap();
+        assert!(x.iter().all(|&v| v.abs() < 1e-3), "{x:?}");
+    }
+
+    #[test]
+    fn between_two_centres_the_inverse_blends_them_and_weights_choose_the_formant_that_counts() {
+        // F1 matches "near low", F2 "near high"; equal weights blend them, a heavy F2 leans on
+        // "near high".
+        const NEAR: [Local<FORMANTS>; 2] = [
+            Local {
+                value: [500.0, 1000.0, 2300.0],
+                ..LOCALS[0]
+            },
+            Local {
+                value: [520.0, 1100.0, 2300.0],
+                ..LOCALS[1]
+            },
+        ];
+        let m = Model { locals: &NEAR, ..M };
+        let goal = |w2| [Some((500.0, 1.0)), Some((1100.0, w2)), None];
+        let x = inverse(&m, &goal(1.0)).unwrap()[0];
+        assert!(x > 0.1 && x < 3.9, "{x}");
+        let heavy = inverse(&m, &goal(100.0)).unwrap()[0];
+        assert!(heavy > x, "{heavy} vs {x}");
+    }
+
+    #[test]
+    fn an_empty_goal_or_model_proposes_nothing() {
+        assert!(inverse(&M, &[None; FORMANTS]).is_none());
+        let empty: FormantModel = Model {
+            scale: [1.0; INPUTS],
+            width: 1.0,
+            locals: &[],
+        };
+        assert!(inverse(&empty, &[Some((500.0, 1.0)), None, None]).is_none());
+    }
+}

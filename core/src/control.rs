@@ -49,6 +49,17 @@
 //! velum and abduction channels directly. A score without tract targets never runs this (the
 //! golden digests hold), and it costs nothing there.
 //!
+//! **Level 3: acoustic targets** (`docs/hierarchy.md`). A vowel gesture whose target is
+//! [`Target::Acoustic`] sets no channel at level 1 either; each formant it sets is planned as a
+//! tract variable is, from the learned formant model's ([`crate::acoustic_goal`]) prediction,
+//! and its row joins the same Gauss–Newton step (error unit 10 Hz / √weight): the distal
+//! teacher of Jordan & Rumelhart (1992). The step is taken around an anchor, an offset planned
+//! (with the formants' ω and a lead of [`ANCHOR_LEAD_S`] on its rate, for the plant's lag)
+//! toward the commands the inverse model [`acoustic_goal::inverse`] proposes, since the local
+//! models' gradient alone does not carry the tract from rest to a far vowel; after the gesture
+//! the anchor returns to zero and the formants to level 1's values. A score without acoustic
+//! targets never runs this.
+//!
 //! The controller runs at the control-frame rate in `no_std`, without allocation; its state is a
 //! value, position and rate per channel, and level 2's plans and offsets.
 
@@ -135,7 +146,7 @@ const FORMANT_UNIT_HZ: f32 = 10.0;
 
 /// Level 3's lead on its anchor, s: the commands run ahead of the anchor by this much of its
 /// rate, so that the plant, which lags a held command, follows the planned equilibrium.
-const ANCHOR_LEAD_S: f32 = 0.04;
+pub const ANCHOR_LEAD_S: f32 = 0.04;
 
 /// Equations of one Gauss–Newton step: the modelled tract variables and the formants.
 const ROWS: usize = OUTPUTS + FORMANTS;
