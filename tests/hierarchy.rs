@@ -728,3 +728,44 @@ fn after_an_acoustic_gesture_the_commands_return_to_what_the_postures_give() {
     assert!(during > 1.0, "{during}");
     assert_eq!(end.0, end.1);
 }
+
+#[test]
+fn tractus_score_shows_an_acoustic_target_and_refuses_one_off_the_vowel_tier() {
+    let dir = cli::scratch_dir("hier-acoustic-score");
+    let good = cli::write(
+        &dir,
+        "good.json",
+        r#"{"tiers": {"vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.05,
+            "target": {"f1_hz": 380.0, "f2_hz": 992.0, "f2_weight": 2.0}}]}}"#,
+    );
+    let out = cli::tractus(&[
+        "score",
+        "--file",
+        good.to_str().unwrap(),
+        "--format",
+        "toml",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("target = { f1_hz = 380.0, f2_hz = 992.0, f2_weight = 2.0 }"),
+        "{text}"
+    );
+    let bad = cli::write(
+        &dir,
+        "bad.toml",
+        "[tiers]\ntongue_body = [\n  { start_s = 0.0, end_s = 0.5, transition_s = 0.1, target = { f1_hz = 300.0 } },\n]\n",
+    );
+    cli::assert_refused(
+        &["score", "--file", bad.to_str().unwrap()],
+        &[
+            "bad.toml:3:",
+            "tier `tongue_body`, gesture 1",
+            "an acoustic target is for the `vowel` tier, not `tongue_body`",
+        ],
+    );
+}
