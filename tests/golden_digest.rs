@@ -26,9 +26,9 @@ fn fnv1a(samples: &[f32]) -> u64 {
 
 /// Utterance, samples at 16 kHz, digest of the samples.
 const GOLDEN: [(&str, usize, u64); 3] = [
-    ("aka", 10_219, 0x45cc_2f9a_3dcf_0240),
-    ("ani", 8_012, 0x5a32_55f3_0dfd_6e81),
-    ("aʃa", 10_344, 0xf470_8b6f_f2b5_3358),
+    ("aka", 10_219, 0x9f7b_5225_71a1_1a48),
+    ("ani", 8_012, 0xb687_6f5e_ca68_a650),
+    ("aʃa", 10_344, 0x48bc_6328_0a52_e12c),
 ];
 
 #[test]

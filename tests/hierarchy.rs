@@ -226,7 +226,10 @@ fn the_learned_model_predicts_runs_it_was_not_fitted_to() {
             n += 1;
         }
     }
-    assert_eq!(n, 48, "twelve vowels, four runs each");
+    assert_eq!(
+        n, 56,
+        "the library's fourteen vowels (the twelve, ɪ and ɝ), four runs each"
+    );
     for o in 0..6 {
         let (e, d) = ((err[o] / n as f64).sqrt(), (dev[o] / n as f64).sqrt());
         println!(
@@ -510,7 +513,8 @@ fn vowel_goals() -> Vec<(&'static str, [f32; 2])> {
         .filter(|p| p.kind == tractus::core::PostureKind::Vowel)
         .map(|p| p.name)
         .collect::<Vec<_>>();
-    assert_eq!(vowels.len(), 12, "{vowels:?}");
+    // The twelve of the loops study and the fitter, and [ɪ ɝ] of the English inventory.
+    assert_eq!(vowels.len(), 14, "{vowels:?}");
     vowels
         .into_iter()
         .map(|v| match v {

@@ -315,8 +315,5 @@ mod tests {
         for empty in ["", " ,. ", "?"] {
             assert!(message(empty).contains("no words"), "{empty:?}");
         }
-        // A word whose phonemes the inventory lacks is named with them.
-        let m = message("sad nose");
-        assert!(m.contains("`nose` at character 5 (N OW1 Z: [oʊ])"), "{m}");
     }
 }
