@@ -28,7 +28,7 @@ fn fnv1a(samples: &[f32]) -> u64 {
 const GOLDEN: [(&str, usize, u64); 3] = [
     ("aka", 10_219, 0x9f7b_5225_71a1_1a48),
     ("ani", 8_012, 0xb687_6f5e_ca68_a650),
-    ("aʃa", 10_344, 0x48bc_6328_0a52_e12c),
+    ("aʃa", 10_344, 0x3eb3_e3e2_a052_d67a),
 ];
 
 #[test]

@@ -560,12 +560,16 @@ pub fn specs() -> Result<Vec<Spec>> {
             6.9,
         ),
     ));
+    // From [a] alone: fitted from [a], [i] and [u] (0.068–0.178, 0.059–0.066 and 0.113–0.130
+    // cm², open from [u], where this one closes) the posture put [ʃ]'s noise at the incisors above
+    // [s]'s (full-band centroid 6 787 against 6 174 Hz), and [s] above [ʃ] is the sibilants'
+    // first cue (docs/postures.md).
     out.push(tip(
         "sh",
         [0.06, 0.15],
         Some([2.5, 4.0]),
         &[],
-        &["a", "i", "u"],
+        &["a"],
         &[
             free(Channel::LIP_PROTRUSION, 3.0, 8.0),
             free(Channel::LIP_APERTURE, 4.0, 10.0),
