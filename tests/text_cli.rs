@@ -270,7 +270,7 @@ fn a_question_rises_at_its_end_and_a_statement_falls() {
 }
 
 #[test]
-fn needs_full_inventory_the_harvard_sentence_and_hello_world() {
+fn the_harvard_sentence_is_said_and_hello_world_rises_at_its_end() {
     let dir = scratch_dir("text-harvard");
     let wav = dir.join("h.wav");
     ok(&[
