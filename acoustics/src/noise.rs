@@ -23,7 +23,7 @@
 //! them, and the source is an *obstacle* source there, some 20 dB more efficient than a wall's
 //! (Shadle's obstacle against her wall configurations: `K` 4 against 0.4), its spectrum a broad
 //! peak whose corner follows the jet, `f = St·u/D` (a Strouhal number over the constriction's
-//! equivalent diameter: the faster, narrower jet of [s] puts it higher than [ʃ]'s). A labial
+//! equivalent diameter: the faster, narrower jet of \[s\] puts it higher than \[ʃ\]'s). A labial
 //! constriction's source is at the lip exit, its jet across the upper incisors' edge striking
 //! the upper lip (an obstacle's efficiency, a flat spectrum); any other jet meets the wall a
 //! centimetre downstream of the constriction's exit. Wall, lip and aspiration sources have a
@@ -265,7 +265,7 @@ pub enum Obstruction {
     /// the release of [p b]). The labiodental jet leaves across the edge of the upper incisors
     /// and strikes the upper lip (Birkholz 2007 puts the labials' source at the lips): an
     /// obstacle's efficiency ([`FricationParams::lips`]), with a flat spectrum, a wall's fixed
-    /// corner (Shadle 1985: [f]'s noise has no sibilant's peak).
+    /// corner (Shadle 1985: \[f\]'s noise has no sibilant's peak).
     Lips,
 }
 
@@ -295,7 +295,7 @@ pub struct FricationParams {
     /// jet velocity and `D = sqrt(4A/π)` the constriction's equivalent diameter. Default 0.5.
     pub strouhal: f32,
     /// Farthest a constriction's exit may lie behind the upper incisors for its jet to strike
-    /// them, cm. Default 3.5 (the postalveolar constriction of [ʃ] is 2–3 cm behind them).
+    /// them, cm. Default 3.5 (the postalveolar constriction of \[ʃ\] is 2–3 cm behind them).
     pub obstacle_reach_cm: f32,
     /// How far in front of the upper incisors a constriction's exit must lie for it to be the
     /// lips' ([`Obstruction::Lips`]), cm. Default 0.6: a labial or labiodental constriction
