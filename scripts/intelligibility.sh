@@ -13,7 +13,7 @@
 # printed beside it. The [iCi] and [uCu] sets go through the judge's --cands with CMU phones,
 # whose only null competitor is silence (the built-in vcv set also has a bare vowel).
 #
-# The judge: TRACTUS_JUDGE (default ../shared/tools/asr/judge.py beside the repository), a
+# The judge: TRACTUS_JUDGE (default tools/asr/judge.py), a
 # PocketSphinx 5.1.1 closed-set listener; it runs in the virtual environment TRACTUS_JUDGE_VENV
 # (default ${XDG_CACHE_HOME:-~/.cache}/tractus/judge-venv), created and filled from PyPI
 # (pocketsphinx==5.1.1 numpy scipy) when missing. Needs python3 with venv, and sox.
@@ -28,6 +28,8 @@
 #   --verbose     print the judge's whole output (per file, confusion tables)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=scripts/lib/listener.sh
+. "$root/scripts/lib/listener.sh"
 
 die() {
   echo "intelligibility.sh: $*" >&2
@@ -73,35 +75,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-judge=${TRACTUS_JUDGE:-$root/../shared/tools/asr/judge.py}
-venv=${TRACTUS_JUDGE_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/tractus/judge-venv}
-[ -f "$judge" ] || die "no judge at $judge (set TRACTUS_JUDGE to judge.py's path)"
-command -v sox >/dev/null || die "sox is missing (Debian and Ubuntu: apt-get install sox)"
-
-# The judge's environment.
-if ! "$venv/bin/python" -c 'import pocketsphinx, numpy, scipy' 2>/dev/null; then
-  echo "installing the judge's environment in $venv (pocketsphinx==5.1.1 numpy scipy)"
-  python3 -m venv "$venv" || die "python3 -m venv $venv failed (Debian and Ubuntu: apt-get install python3-venv)"
-  "$venv/bin/pip" install -q pocketsphinx==5.1.1 numpy scipy || die "pip could not install the judge's packages into $venv"
-fi
-py="$venv/bin/python"
-
-# The synthesizer.
-if [ -n "${TRACTUS_BIN:-}" ]; then
-  tractus=$TRACTUS_BIN
-else
-  (cd "$root" && cargo build --release -q --bin tractus)
-  tractus=${CARGO_TARGET_DIR:-$root/target}/release/tractus
-fi
-[ -x "$tractus" ] || die "no tractus binary at $tractus"
-
-if [ -n "$out" ]; then
-  mkdir -p "$out"
-  work=$(cd "$out" && pwd)
-else
-  work=$(mktemp -d)
-  trap 'rm -rf "$work"' EXIT
-fi
+listener_judge
+listener_tractus
+listener_work "$out"
 
 consonants=(k g t d p b m n s ʃ f)
 levels=(-1 -12 -25)
@@ -148,21 +124,10 @@ judge_set() {
   fc=$(sed -n 's/^forced-choice accuracy: \([0-9]*\/[0-9]*\).*/\1/p' "$log")
   none=$(sed -n 's/^accuracy with NONE responses counted wrong: \([0-9]*\/[0-9]*\).*/\1/p' "$log")
   [ -n "$fc" ] || die "no accuracy in the judge's output for $name (see $log)"
-  # Each file the judge got wrong, as stimulus→answer.
-  wrong=$(awk '/ ref=/ {
-      for (i = 1; i <= NF; i++) { if ($i ~ /^ref=/) r = substr($i, 5); if ($i ~ /^fc=/) f = substr($i, 4) }
-      if (r != f) printf "%s→%s ", r, f }' "$log")
+  wrong=$(listener_wrong "$log")
   printf '  %-22s %6s   (with NONE wrong %s)   %s\n' "$name" "$fc" "$none" "${wrong:-}"
   [ $verbose = 1 ] && sed 's/^/    /' "$log"
   score[$name]=${fc%%/*}
-}
-
-normalise() {
-  local src=$1 dst=$2 level=$3 f
-  mkdir -p "$dst"
-  for f in "$src"/*.wav; do
-    sox -R "$f" "$dst/$(basename "$f")" norm "$level"
-  done
 }
 
 echo "machine listener: $judge"
@@ -171,7 +136,7 @@ status=0
 for level in "${levels[@]}"; do
   echo "peak $level dBFS"
   for set in vcv vowels ici ucu; do
-    normalise "$work/render/$set" "$work/$level/$set" "$level"
+    listener_normalise "$work/render/$set" "$work/$level/$set" "$level"
   done
   judge_set "[aCa] $level dBFS" --set vcv "$work/$level/vcv"
   judge_set "vowels $level dBFS" --set vowels "$work/$level/vowels"
@@ -195,7 +160,7 @@ if [ $reference = 1 ]; then
     for set in vcv vowels; do
       for voice in "$work/reference/$set"/*/; do
         voice=$(basename "$voice")
-        normalise "$work/reference/$set/$voice" "$work/reference-$level/$set/$voice" "$level"
+        listener_normalise "$work/reference/$set/$voice" "$work/reference-$level/$set/$voice" "$level"
       done
     done
     for family in espeak flite; do

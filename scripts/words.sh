@@ -8,7 +8,7 @@
 # The list: scripts/data/words.txt by default (one word per line, '#' comments), every word in
 # the CMU Pronouncing Dictionary (the judge's and the synthesizer's). Levels: peaks of -1, -12
 # and -25 dBFS (`sox -R IN OUT norm LEVEL`), as in scripts/intelligibility.sh, whose judge,
-# virtual environment and binary settings this script shares (TRACTUS_JUDGE,
+# virtual environment and binary settings (scripts/lib/listener.sh) this script shares (TRACTUS_JUDGE,
 # TRACTUS_JUDGE_VENV, TRACTUS_BIN, CARGO_TARGET_DIR). A score is the judge's forced-choice
 # accuracy: the share of words heard as themselves among all the words of the list.
 #
@@ -22,6 +22,8 @@
 #   --verbose     print the judge's whole output (per file, confusions)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=scripts/lib/listener.sh
+. "$root/scripts/lib/listener.sh"
 
 die() {
   echo "words.sh: $*" >&2
@@ -85,35 +87,12 @@ done
 dupes=$(printf '%s\n' "${words[@]}" | sort | uniq -d)
 [ -z "$dupes" ] || die "$list names these words twice: $dupes"
 
-judge=${TRACTUS_JUDGE:-$root/../shared/tools/asr/judge.py}
-venv=${TRACTUS_JUDGE_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/tractus/judge-venv}
-[ -f "$judge" ] || die "no judge at $judge (set TRACTUS_JUDGE to judge.py's path)"
-command -v sox >/dev/null || die "sox is missing (Debian and Ubuntu: apt-get install sox)"
-if ! "$venv/bin/python" -c 'import pocketsphinx, numpy, scipy' 2>/dev/null; then
-  echo "installing the judge's environment in $venv (pocketsphinx==5.1.1 numpy scipy)"
-  python3 -m venv "$venv" || die "python3 -m venv $venv failed (Debian and Ubuntu: apt-get install python3-venv)"
-  "$venv/bin/pip" install -q pocketsphinx==5.1.1 numpy scipy || die "pip could not install the judge's packages into $venv"
-fi
-py="$venv/bin/python"
-
-if [ -n "${TRACTUS_BIN:-}" ]; then
-  tractus=$TRACTUS_BIN
-else
-  (cd "$root" && cargo build --release -q --bin tractus)
-  tractus=${CARGO_TARGET_DIR:-$root/target}/release/tractus
-fi
-[ -x "$tractus" ] || die "no tractus binary at $tractus"
+listener_judge
+listener_tractus
 if [ $reference = 1 ]; then
   command -v espeak-ng >/dev/null || die "espeak-ng is missing (Debian and Ubuntu: apt-get install espeak-ng)"
 fi
-
-if [ -n "$out" ]; then
-  mkdir -p "$out"
-  work=$(cd "$out" && pwd)
-else
-  work=$(mktemp -d)
-  trap 'rm -rf "$work"' EXIT
-fi
+listener_work "$out"
 
 mkdir -p "$work/render/tractus"
 for w in "${words[@]}"; do
@@ -138,18 +117,13 @@ for level in "${levels[@]}"; do
   echo "peak $level dBFS"
   for voice in "${voices[@]}"; do
     dir="$work/$level/$voice"
-    mkdir -p "$dir"
-    for f in "$work/render/$voice"/*.wav; do
-      sox -R "$f" "$dir/$(basename "$f")" norm "$level"
-    done
+    listener_normalise "$work/render/$voice" "$dir" "$level"
     log="$work/judge-$voice$level.txt"
     "$py" "$judge" --cands "$cands" "$dir" >"$log" 2>"$log.err" ||
       die "the judge failed on $voice at $level dBFS: $(tail -3 "$log.err")"
     fc=$(sed -n 's/^forced-choice accuracy: \([0-9]*\/[0-9]*\).*/\1/p' "$log")
     [ -n "$fc" ] || die "no accuracy in the judge's output for $voice (see $log)"
-    wrong=$(awk '/ ref=/ {
-        for (i = 1; i <= NF; i++) { if ($i ~ /^ref=/) r = substr($i, 5); if ($i ~ /^fc=/) f = substr($i, 4) }
-        if (r != f) printf "%s→%s ", r, f }' "$log")
+    wrong=$(listener_wrong "$log")
     printf '  %-10s %7s   %s\n' "$voice" "$fc" "${wrong:-}"
     [ $verbose = 1 ] && sed 's/^/    /' "$log"
   done
