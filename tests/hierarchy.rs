@@ -443,15 +443,11 @@ fn bad_tract_targets_are_refused_where_they_are() {
     assert!(e.contains("appears twice"), "{e}");
 }
 
-#[test]
-fn tractus_score_shows_a_tract_target_and_refuses_a_bad_one_where_it_is() {
-    let dir = cli::scratch_dir("hier-score");
-    let good = cli::write(
-        &dir,
-        "good.json",
-        r#"{"tiers": {"tongue_body": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
-            "target": {"tbcd_mm": 2.0, "tbcl_cm": 5.0, "weight": 2.0}}]}}"#,
-    );
+/// `tractus score` shows the score of JSON `good` as TOML with `shown` in it, and refuses the
+/// TOML `bad` with each of `needles` in its message (exit 2, located).
+fn score_shows_and_refuses(scratch: &str, good: &str, shown: &str, bad: &str, needles: &[&str]) {
+    let dir = cli::scratch_dir(scratch);
+    let good = cli::write(&dir, "good.json", good);
     let out = cli::tractus(&[
         "score",
         "--file",
@@ -465,17 +461,19 @@ fn tractus_score_shows_a_tract_target_and_refuses_a_bad_one_where_it_is() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("target = { tbcl_cm = 5.0, tbcd_mm = 2.0, weight = 2.0 }"),
-        "{text}"
-    );
-    let bad = cli::write(
-        &dir,
-        "bad.toml",
+    assert!(text.contains(shown), "{text}");
+    let bad = cli::write(&dir, "bad.toml", bad);
+    cli::assert_refused(&["score", "--file", bad.to_str().unwrap()], needles);
+}
+
+#[test]
+fn tractus_score_shows_a_tract_target_and_refuses_a_bad_one_where_it_is() {
+    score_shows_and_refuses(
+        "hier-score",
+        r#"{"tiers": {"tongue_body": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.1,
+            "target": {"tbcd_mm": 2.0, "tbcl_cm": 5.0, "weight": 2.0}}]}}"#,
+        "target = { tbcl_cm = 5.0, tbcd_mm = 2.0, weight = 2.0 }",
         "[tiers]\nlips = [\n  { start_s = 0.0, end_s = 0.5, transition_s = 0.1, target = { tbcd_mm = 2.0 } },\n]\n",
-    );
-    cli::assert_refused(
-        &["score", "--file", bad.to_str().unwrap()],
         &[
             "bad.toml:3:",
             "tier `lips`, gesture 1",
@@ -735,37 +733,12 @@ fn after_an_acoustic_gesture_the_commands_return_to_what_the_postures_give() {
 
 #[test]
 fn tractus_score_shows_an_acoustic_target_and_refuses_one_off_the_vowel_tier() {
-    let dir = cli::scratch_dir("hier-acoustic-score");
-    let good = cli::write(
-        &dir,
-        "good.json",
+    score_shows_and_refuses(
+        "hier-acoustic-score",
         r#"{"tiers": {"vowel": [{"start_s": 0.0, "end_s": 0.5, "transition_s": 0.05,
             "target": {"f1_hz": 380.0, "f2_hz": 992.0, "f2_weight": 2.0}}]}}"#,
-    );
-    let out = cli::tractus(&[
-        "score",
-        "--file",
-        good.to_str().unwrap(),
-        "--format",
-        "toml",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("target = { f1_hz = 380.0, f2_hz = 992.0, f2_weight = 2.0 }"),
-        "{text}"
-    );
-    let bad = cli::write(
-        &dir,
-        "bad.toml",
+        "target = { f1_hz = 380.0, f2_hz = 992.0, f2_weight = 2.0 }",
         "[tiers]\ntongue_body = [\n  { start_s = 0.0, end_s = 0.5, transition_s = 0.1, target = { f1_hz = 300.0 } },\n]\n",
-    );
-    cli::assert_refused(
-        &["score", "--file", bad.to_str().unwrap()],
         &[
             "bad.toml:3:",
             "tier `tongue_body`, gesture 1",
